@@ -12,6 +12,9 @@ from dataclasses import dataclass
 from skysim.errors import ConfigError
 
 CBF_SOLVERS = ("auto", "osqp", "decentralised")
+ROUTE_MODES = ("auto", "off")
+"""auto: dense swarms whose positions and goals sit on one lattice fly planned lattice
+routes (`skysim.safety.routes`) through the filter; off: always purely reactive."""
 """auto: the sparse OSQP QP up to ``osqp_max_drones`` when osqp is installed, else the
 vectorised decentralised form; osqp / decentralised force one."""
 
@@ -47,6 +50,19 @@ class CbfParams:
     """Largest right-hand rotation of a blocked drone's nominal velocity, degrees."""
     deadlock_ramp_s: float = 1.0
     """The rotation grows linearly to its maximum over this blocked time, s."""
+    route: str = "auto"
+    """One of ROUTE_MODES."""
+    route_min_drones: int = 500
+    """auto plans lattice routes from this many drones up."""
+    route_spacing_m: float = 1.0
+    """Cell spacing of the routing lattice, m; at least r_safe (checked by the filter)."""
+    route_against_cost: float = 4.0
+    """Cost of a lattice move against its one-way lane (a move along it costs 1)."""
+    route_max_steps: int = 300
+    """Longest route plan, lattice steps; drones not home by then finish reactively."""
+    route_stretch: float = 2.0
+    """Routes are flown only if 95 % of the drones are home within this many times the
+    longest lattice distance any drone must cover; else the filter stays reactive."""
 
     def validate(self) -> None:
         for name in ("gamma", "geofence_gamma"):
@@ -62,6 +78,14 @@ class CbfParams:
         if self.solver not in CBF_SOLVERS:
             raise ConfigError(f"cbf.solver must be one of {', '.join(CBF_SOLVERS)}, "
                               f"got {self.solver!r}")
+        if self.route not in ROUTE_MODES:
+            raise ConfigError(f"cbf.route must be one of {', '.join(ROUTE_MODES)}, "
+                              f"got {self.route!r}")
+        for name in ("route_spacing_m", "route_against_cost", "route_stretch"):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 1e-3):
+                raise ConfigError(f"cbf.{name} must be positive, got {getattr(self, name)!r}")
+        if self.route_min_drones < 1 or self.route_max_steps < 1:
+            raise ConfigError("cbf.route_min_drones and cbf.route_max_steps must be >= 1")
         if self.sweeps < 1 or self.osqp_max_drones < 0:
             raise ConfigError("cbf.sweeps must be >= 1 and cbf.osqp_max_drones >= 0")
         if not 0.0 <= self.deadlock_max_angle_deg <= 90.0:

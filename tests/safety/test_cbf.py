@@ -151,3 +151,23 @@ def test_cbf_config_section_from_toml_dict_and_validation():
         config_from_dict({"cbf": {"solver": "magic"}})
     with pytest.raises(ConfigError, match="sensing_radius_m"):
         CbfFilter(config(sensing_radius_m=0.85))
+    with pytest.raises(ConfigError, match="cbf.route "):
+        config_from_dict({"cbf": {"route": "sometimes"}})
+    with pytest.raises(ConfigError, match="route_spacing_m"):
+        CbfFilter(config(route_spacing_m=0.7))
+
+
+def test_pair_rows_are_shared_out_by_who_closes_the_gap():
+    p = np.array([[0.0, 0.0, 1.0], [0.85, 0.0, 1.0], [5.0, 0.0, 1.0], [5.85, 0.0, 1.0]])
+    problem = cbf_module.barrier_problem(p, 0.05, BASE.apf, BASE.cbf, BASE.geofence)
+    # drone 0 follows drone 1, which flies on; drones 2 and 3 are at rest
+    nominal = np.array([[0.5, 0.0, 0.0], [0.5, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    owner, _, c = cbf_module.split_rows(problem, nominal)
+    pairs = problem.i.size
+    assert np.allclose(c[:pairs] + c[pairs:], -problem.b)  # the shares add up to row (1)
+    assert (c <= 0).all()  # so u = 0 meets every share
+    share = dict(zip(owner.tolist(), c.tolist(), strict=True))  # one pair row each here
+    budget = {d: float(problem.b[(problem.i == d) | (problem.j == d)][0]) for d in range(4)}
+    assert share[0] < -0.9 * budget[0]  # the follower gets most of the budget,
+    assert share[1] > -0.1 * budget[1]  # the leader little more than "do not approach"
+    assert np.isclose(share[2], -0.5 * budget[2])  # at rest: reciprocal halves

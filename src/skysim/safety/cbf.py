@@ -68,8 +68,11 @@ from skysim.safety.apf import attraction, candidate_pairs, check_inputs, row_nor
 from skysim.safety.base import FILTERS
 from skysim.safety.cbf_solvers import solve_decentralised, solve_osqp
 from skysim.safety.deadlock import DeadlockResolver
+from skysim.safety.routes import RoutePlan, fit_routes
 from skysim.types import FilterResult, SwarmState
 
+SHARE_EPS_MPS = 0.05
+"""Closing speeds this small count as equal when a pair row is shared out, m/s."""
 ACTIVE_EPS_MPS = 1e-6
 """A command changed by more than this counts as a filter intervention, m/s."""
 
@@ -112,11 +115,24 @@ def barrier_problem(p: np.ndarray, dt: float, apf: ApfParams, cbf: CbfParams,
                       lo, hi)
 
 
-def split_rows(problem: CbfProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The reciprocal halves of rows (1): (owner (2P,), a (2P, 3), c (2P,) m/s)."""
+def split_rows(problem: CbfProblem, nominal: np.ndarray | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The two shares of rows (1): (owner (2P,), a (2P, 3), c (2P,) m/s).
+
+    Drone i gets n_ij . u_i >= -w b_ij and drone j gets -n_ij . u_j >= -(1 - w) b_ij, which
+    add up to (1) for any w in [0, 1] and are each met by u = 0. Without ``nominal`` (N, 3)
+    m/s, w = 1/2 (reciprocal); with it, w = (a_i + e) / (a_i + a_j + 2 e) where a_i, a_j >=
+    0 are how fast each nominal closes the gap (e = SHARE_EPS_MPS): a drone leaving a
+    neighbour keeps only "do not approach" and the one following it may use the rest.
+    """
     owner = np.concatenate([problem.i, problem.j])
     a = np.concatenate([problem.normal, -problem.normal])
-    c = np.tile(-0.5 * problem.b, 2)
+    share = np.full(problem.b.size, 0.5)
+    if nominal is not None and problem.b.size:
+        close_i = np.maximum(0.0, -np.einsum("pk,pk->p", problem.normal, nominal[problem.i]))
+        close_j = np.maximum(0.0, np.einsum("pk,pk->p", problem.normal, nominal[problem.j]))
+        share = (close_i + SHARE_EPS_MPS) / (close_i + close_j + 2.0 * SHARE_EPS_MPS)
+    c = -np.concatenate([share, 1.0 - share]) * np.tile(problem.b, 2)
     return owner, a, c
 
 
@@ -131,7 +147,7 @@ def cbf_velocities(positions: Any, nominal: Any, dt: float, apf: ApfParams,
     problem = barrier_problem(p, dt, apf, cbf, fence)
     u: np.ndarray | None = None
     info: dict[str, Any] = {"solver": solver, "solver_failed": False}
-    owner, a, c = split_rows(problem)
+    owner, a, c = split_rows(problem, u0)
     if solver == "osqp" and problem.i.size:  # without pair rows the box answer is exact
         u, extra = solve_osqp(u0, problem.i, problem.j, problem.normal, -problem.b,
                               problem.lo, problem.hi, apf.v_max)
@@ -174,8 +190,15 @@ class CbfFilter:
 
             raise BackendUnavailable("cbf.solver = 'osqp' needs osqp: pip install "
                                      "'skysim[safety]'")
+        if self.cbf.route_spacing_m < self.apf.r_min + self.cbf.margin_m:
+            raise ConfigError(f"cbf.route_spacing_m must be at least r_safe = "
+                              f"{self.apf.r_min + self.cbf.margin_m:g} m, got "
+                              f"{self.cbf.route_spacing_m:g}")
         self.deadlock = DeadlockResolver(self.cbf, self.apf.r_min, config.sim.goal_tolerance_m,
                                          self.fence.z_max)
+        self.routes: RoutePlan | None = None
+        self.route_note = "reactive"
+        self._routes_key: bytes | None = None
 
     def solver_for(self, n: int) -> str:
         """The solver used for n drones."""
@@ -188,14 +211,37 @@ class CbfFilter:
         """goals: (N, 3) m, world; dt: s. Returns safe velocities (N, 3) m/s, world."""
         p, g = check_inputs(state.positions, goals)
         nominal, _ = attraction(p, g, _clamped(self.apf))
+        on_route = self._route(p, g, nominal, dt)
         biased = self.deadlock.bias(p, g, nominal) if self.cbf.deadlock else nominal
         u, info = cbf_velocities(p, biased, dt, self.apf, self.cbf, self.fence,
                                  self.solver_for(p.shape[0]))
         change = row_norms(u - nominal)
         if self.cbf.deadlock:
             info.update(self.deadlock.update(p, g, nominal, u, dt))
+            self.deadlock.blocked_s[on_route] = 0.0  # the plan, not the resolver, steers them
         info["intervention_mps"] = change
+        info.update(on_route=int(on_route.sum()), routes=self.route_note)
         return FilterResult(u, change > ACTIVE_EPS_MPS, info)
+
+    def _route(self, p: np.ndarray, g: np.ndarray, nominal: np.ndarray, dt: float
+               ) -> np.ndarray:
+        """Replace the nominal (in place) of drones flying a lattice route; returns the
+        (N,) bool mask of those drones."""
+        key = g.tobytes()
+        if key != self._routes_key:
+            self._routes_key, self.routes, self.route_note = key, None, "reactive"
+            dense = self.cbf.route == "auto" and p.shape[0] >= self.cbf.route_min_drones
+            if dense:
+                self.routes, self.route_note = fit_routes(p, g, self.cbf, self.fence)
+        plan = self.routes
+        if plan is None or plan.abandoned:
+            if plan is not None:
+                self.route_note = "plan abandoned: no drone advanced for a while"
+            return np.zeros(p.shape[0], dtype=bool)
+        plan.advance(p, dt)
+        on_route = ~plan.finished()
+        nominal[on_route] = plan.nominal(p, self.apf.v_max, dt)[on_route]
+        return on_route
 
 
 def _clamped(apf: ApfParams) -> ApfParams:

@@ -1,0 +1,171 @@
+"""The CBF filter's traffic layer: lattice routes for dense swarms, flown through the CBF.
+
+When the drones' positions and goals sit on distinct cells of one lattice (`fit_routes`;
+the spawn grid and its permutations do), a `RoutePlan` plans paths on the lattice with
+PIBT (`skysim.safety.pibt`, lane-weighted distances from `skysim.safety.lattice`), a step
+per tick ahead of the flight, and turns them into nominal velocities: each drone flies
+straight at its current waypoint w_i at full speed,
+u_i = min(v_max, |w_i - p_i| / dt) (w_i - p_i) / |w_i - p_i|. The CBF then
+certifies every command as before, so the separation guarantee does not depend on the
+plan being followed exactly.
+
+Execution is asynchronous, ordered by the plan (an action-dependency rule in the spirit of
+Hoenig et al., "Persistent and robust execution of MAPF schedules in warehouses", RA-L
+2019): drone i may leave its waypoint at plan step k for the cell c it occupies at step
+k + 1 once it is within ADVANCE_M of the waypoint and the drone that was in c last before
+it (at plan step s) has moved on past s. Waits in the plan cost no time. Drones therefore
+visit every cell in the planned order and never wait for a drone that waits for them
+(plans have no rotations), while a drone ahead never waits for the global step. A drone
+at the end of the plan flies to its exact goal (within SNAP_M of its cell).
+
+If no drone gets a new waypoint for STALL_S (which a correct plan never causes), the plan
+is abandoned and the reactive filter with its deadlock resolver takes over; the plan is
+also complete after ``cbf.route_max_steps`` steps even if PIBT has not finished, and
+drones not yet home then finish reactively.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from skysim.cbf_params import CbfParams
+from skysim.config import Geofence
+from skysim.safety.lattice import Lattice, build_lattice, distance_tables, fit_offset, lane_costs
+from skysim.safety.pibt import PibtPlanner
+
+ADVANCE_M = 0.05
+"""A drone this close to its waypoint may head on to the next one, m (small: drones keep
+to the lattice edges, which pass every other cell at >= 1.118 spacings)."""
+SNAP_M = 0.25
+"""Positions and goals must lie this close to their cells for routes to be used, m."""
+STALL_S = 20.0
+"""No new waypoint for anyone for this long abandons the plan, s."""
+HOME_SHARE = 0.95
+"""The plan-quality gate counts the step by which this share of drones is home."""
+
+
+class RoutePlan:
+    """A PIBT plan on a lattice and its execution state; build with `fit_routes`."""
+
+    def __init__(self, centres: np.ndarray, start: np.ndarray, goal_cells: np.ndarray,
+                 goals: np.ndarray, planner: PibtPlanner, max_steps: int) -> None:
+        n = start.size
+        self.centres, self.goal_cells, self.goals = centres, goal_cells, goals
+        self.planner, self.max_steps = planner, max_steps
+        self.cells = np.zeros((max_steps + 1, n), dtype=np.int64)
+        self.cells[0] = start
+        self.before = np.full((max_steps + 1, n), -1, dtype=np.int64)  # last other occupant
+        self.before_step = np.zeros((max_steps + 1, n), dtype=np.int64)
+        self._last_owner = np.full(centres.shape[0], -1, dtype=np.int64)
+        self._last_step = np.zeros(centres.shape[0], dtype=np.int64)
+        self._last_owner[start], self._last_step[start] = np.arange(n), 0
+        self.planned = 0
+        self.target = np.zeros(n, dtype=np.int64)
+        self.abandoned = False
+        self._since_advance = 0.0
+
+    @property
+    def complete(self) -> bool:
+        """True once the plan reaches every goal cell or its step limit."""
+        return self.planner.done or self.planned >= self.max_steps
+
+    def finished(self) -> np.ndarray:
+        """(N,) bool: drones at the end of a complete plan (they fly reactively now)."""
+        return (self.target >= self.planned) & self.complete
+
+    def plan(self) -> None:
+        """Plan every lattice step (until all drones are home or the step limit)."""
+        while not self.complete:
+            t = self.planned + 1
+            now = self.planner.step()
+            movers = np.flatnonzero(now != self.cells[t - 1])
+            self.before[t, movers] = self._last_owner[now[movers]]
+            self.before_step[t, movers] = self._last_step[now[movers]]
+            self.cells[t] = now
+            self._last_owner[now], self._last_step[now] = np.arange(now.size), t
+            self.planned = t
+
+    def home_step(self, share: float = HOME_SHARE) -> int:
+        """The first plan step at which ``share`` of the drones sit in their goal cells."""
+        home = (self.cells[: self.planned + 1] == self.goal_cells).mean(axis=1)
+        reached = np.flatnonzero(home >= share)
+        return int(reached[0]) if reached.size else self.max_steps + 1
+
+    def waypoints(self) -> np.ndarray:
+        """(N, 3) m: the centre of each drone's current waypoint cell."""
+        return self.centres[self.cells[self.target, np.arange(self.target.size)]]
+
+    def advance(self, positions: np.ndarray, dt: float) -> None:
+        """Move each drone's waypoint on as far as the dependency rule allows."""
+        moved = False
+        ready = np.linalg.norm(positions - self.waypoints(), axis=1) <= ADVANCE_M
+        for _ in range(self.max_steps):
+            entering, clear = self._next_step()
+            step = (self.target < self.planned) & (~entering | (ready & clear))
+            if not step.any():
+                break
+            moved |= bool((step & entering).any())
+            ready &= ~(step & entering)  # the new waypoint is 1 cell away
+            self.target = self.target + step
+        self._since_advance = 0.0 if moved else self._since_advance + dt
+        if self._since_advance >= STALL_S and not self.finished().all():
+            self.abandoned = True
+
+    def _next_step(self) -> tuple[np.ndarray, np.ndarray]:
+        """(entering, clear), (N,) bool: the next plan step enters a new cell; and the
+        drone last in that cell before it has moved on."""
+        k, drones = self.target, np.arange(self.target.size)
+        nxt = np.minimum(k + 1, self.planned)
+        entering = (self.cells[nxt, drones] != self.cells[k, drones]) & (k < self.planned)
+        other, left_at = self.before[nxt, drones], self.before_step[nxt, drones]
+        clear = (other < 0) | (self.target[np.maximum(other, 0)] > left_at)
+        return entering, clear
+
+    def nominal(self, positions: np.ndarray, v_max: float, dt: float) -> np.ndarray:
+        """(N, 3) m/s straight at the current waypoints at full speed, landing on the
+        waypoint within the tick (the velocity is re-chosen every tick, and the CBF
+        certifies it, so a drone whose next step is not clear yet simply stops there)."""
+        error = self.waypoints() - positions
+        distance = np.linalg.norm(error, axis=1)
+        speed = np.minimum(v_max, distance / dt)
+        return error * (speed / np.maximum(distance, 1e-300))[:, None]
+
+
+def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
+               fence: Geofence, seed: int = 0) -> tuple[RoutePlan | None, str]:
+    """A complete route plan from positions to goals (N, 3) m, or None, with the reason.
+
+    None when they do not sit on distinct cells of one lattice within SNAP_M, or when the
+    plan is poor: HOME_SHARE of the drones home only after more than ``route_stretch``
+    times the longest lattice distance any drone must cover (then the swarm is better off
+    flying reactively; measured on the N = 1000 antipodal swap, whose every path crosses
+    the centre: 95 % home at step ~100 of a 42-step distance).
+    """
+    spacing = params.route_spacing_m
+    lattice = build_lattice(fence, spacing, fit_offset(goals, spacing))
+    if lattice.size < positions.shape[0]:
+        return None, "more drones than lattice cells"
+    start, start_error = lattice.cells_of(positions)
+    goal_cells, goal_error = lattice.cells_of(goals)
+    snapped = max(start_error.max(initial=0.0), goal_error.max(initial=0.0)) <= SNAP_M
+    n = positions.shape[0]
+    if not snapped or np.unique(start).size < n or np.unique(goal_cells).size < n:
+        return None, "positions or goals not on distinct lattice cells"
+    distance = distance_tables(lattice, lane_costs(lattice, params.route_against_cost),
+                               goal_cells)
+    planner = PibtPlanner(start, goal_cells, lattice.neighbours, distance, seed)
+    plan = RoutePlan(lattice.centres, start, goal_cells, goals, planner,
+                     params.route_max_steps)
+    plan.plan()
+    longest = lattice_distance(lattice, start, goal_cells).max(initial=0)
+    if plan.home_step() > params.route_stretch * max(longest, 1):
+        return None, (f"plan too slow: {HOME_SHARE:.0%} home at step {plan.home_step()}, "
+                      f"longest distance {longest} steps")
+    return plan, "routes planned"
+
+
+def lattice_distance(lattice: Lattice, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(N,) int: moves between cells a and b (N,) int without obstacles (L1 in cells)."""
+    ga = np.rint((lattice.centres[a] - lattice.origin) / lattice.spacing)
+    gb = np.rint((lattice.centres[b] - lattice.origin) / lattice.spacing)
+    return np.abs(ga - gb).sum(axis=1).astype(np.int64)
