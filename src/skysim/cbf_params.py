@@ -55,7 +55,10 @@ class CbfParams:
     route_min_drones: int = 500
     """auto plans lattice routes from this many drones up."""
     route_spacing_m: float = 1.0
-    """Cell spacing of the routing lattice, m; at least r_safe (checked by the filter)."""
+    """Horizontal cell spacing of the routing lattice, m; at least r_safe (checked by the
+    filter)."""
+    route_level_spacing_m: float = 0.85
+    """Vertical spacing of its levels, m; at least r_safe (checked by the filter)."""
     route_against_cost: float = 4.0
     """Cost of a lattice move against its one-way lane (a move along it costs 1)."""
     route_max_steps: int = 300
@@ -81,7 +84,8 @@ class CbfParams:
         if self.route not in ROUTE_MODES:
             raise ConfigError(f"cbf.route must be one of {', '.join(ROUTE_MODES)}, "
                               f"got {self.route!r}")
-        for name in ("route_spacing_m", "route_against_cost", "route_stretch"):
+        for name in ("route_spacing_m", "route_level_spacing_m", "route_against_cost",
+                     "route_stretch"):
             if not (math.isfinite(getattr(self, name)) and getattr(self, name) >= 1e-3):
                 raise ConfigError(f"cbf.{name} must be positive, got {getattr(self, name)!r}")
         if self.route_min_drones < 1 or self.route_max_steps < 1:

@@ -33,7 +33,7 @@ def check_step(before: np.ndarray, after: np.ndarray, neighbours: np.ndarray) ->
 
 @pytest.mark.parametrize("n, seed", [(40, 0), (120, 1), (150, 2)])
 def test_random_permutations_on_a_dense_lattice_all_get_home(n, seed):
-    lattice = build_lattice(SMALL, 1.0, np.zeros(3))  # 7 x 7 x 2 = 98 cells
+    lattice = build_lattice(SMALL, 1.0, 1.0, np.zeros(2))  # 7 x 7 x 3 = 147 cells
     rng = np.random.default_rng(seed)
     n = min(n, int(lattice.size * 0.85))
     start = rng.choice(lattice.size, n, replace=False)
@@ -51,7 +51,7 @@ def test_random_permutations_on_a_dense_lattice_all_get_home(n, seed):
 
 
 def test_drones_at_home_with_no_one_to_let_through_stay_put():
-    lattice = build_lattice(SMALL, 1.0, np.zeros(3))
+    lattice = build_lattice(SMALL, 1.0, 1.0, np.zeros(2))
     cells = np.array([0, 5, 17])
     table = distance_tables(lattice, lane_costs(lattice, 4.0), cells)
     planner = PibtPlanner(cells, cells, lattice.neighbours, table)

@@ -160,7 +160,8 @@ def cbf_velocities(positions: Any, nominal: Any, dt: float, apf: ApfParams,
         free = np.bincount(owner, minlength=p.shape[0]) == 0
         u[free] = solve_decentralised(u0[free], owner[:0], a[:0], c[:0], problem.lo[free],
                                       problem.hi[free], apf.v_max, 1)[0]
-    info.update(pairs=int(problem.i.size), recovering=int((problem.b < 0).sum()))
+    info.update(pairs=int(problem.i.size), recovering=int((problem.b < 0).sum()),
+                neighbour_rows=np.bincount(owner, minlength=p.shape[0]))
     slack = np.einsum("pk,pk->p", problem.normal, u[problem.i] - u[problem.j]) + problem.b
     info["active_rows"] = int((slack < 1e-6).sum())
     return u, info
@@ -190,10 +191,11 @@ class CbfFilter:
 
             raise BackendUnavailable("cbf.solver = 'osqp' needs osqp: pip install "
                                      "'skysim[safety]'")
-        if self.cbf.route_spacing_m < self.apf.r_min + self.cbf.margin_m:
-            raise ConfigError(f"cbf.route_spacing_m must be at least r_safe = "
-                              f"{self.apf.r_min + self.cbf.margin_m:g} m, got "
-                              f"{self.cbf.route_spacing_m:g}")
+        for name in ("route_spacing_m", "route_level_spacing_m"):
+            if getattr(self.cbf, name) < self.apf.r_min + self.cbf.margin_m:
+                raise ConfigError(f"cbf.{name} must be at least r_safe = "
+                                  f"{self.apf.r_min + self.cbf.margin_m:g} m, got "
+                                  f"{getattr(self.cbf, name):g}")
         self.deadlock = DeadlockResolver(self.cbf, self.apf.r_min, config.sim.goal_tolerance_m,
                                          self.fence.z_max)
         self.routes: RoutePlan | None = None
@@ -217,7 +219,8 @@ class CbfFilter:
                                  self.solver_for(p.shape[0]))
         change = row_norms(u - nominal)
         if self.cbf.deadlock:
-            info.update(self.deadlock.update(p, g, nominal, u, dt))
+            info.update(self.deadlock.update(p, g, nominal, u, dt,
+                                             crowded=info["neighbour_rows"] > 0))
             self.deadlock.blocked_s[on_route] = 0.0  # the plan, not the resolver, steers them
         info["intervention_mps"] = change
         info.update(on_route=int(on_route.sum()), routes=self.route_note)
@@ -239,7 +242,7 @@ class CbfFilter:
                 self.route_note = "plan abandoned: no drone advanced for a while"
             return np.zeros(p.shape[0], dtype=bool)
         plan.advance(p, dt)
-        on_route = ~plan.finished()
+        on_route = ~plan.released(self.apf.r_min + self.cbf.margin_m)
         nominal[on_route] = plan.nominal(p, self.apf.v_max, dt)[on_route]
         return on_route
 

@@ -173,8 +173,14 @@ class DeadlockResolver:
         return biased
 
     def update(self, positions: np.ndarray, goals: np.ndarray, nominal: np.ndarray,
-               command: np.ndarray, dt: float) -> dict[str, Any]:
-        """Advance the timers after a tick; returns counts for the filter's info."""
+               command: np.ndarray, dt: float, crowded: np.ndarray | None = None
+               ) -> dict[str, Any]:
+        """Advance the timers after a tick; returns counts for the filter's info.
+
+        crowded: (N,) bool, drones with at least one neighbour row in the filter; only they
+        can be blocked (a drone held only by the geofence is not in a deadlock, and turning
+        its nominal would only point it at the fence: a drone on a fence face with a
+        vertical nominal turned about X kept flying into the wall)."""
         self._sync(goals)
         biased = nominal if self._biased is None else self._biased
         speed = np.sqrt(np.einsum("ij,ij->i", nominal, nominal))
@@ -183,6 +189,8 @@ class DeadlockResolver:
         changed = np.linalg.norm(command - biased, axis=1) > BLOCK_EPS_MPS
         blocked = (away & changed & (speed > MOVING_EPS_MPS) & self._eligible
                    & (progress < self.params.deadlock_progress * speed))
+        if crowded is not None:
+            blocked &= crowded
         before = self.blocked_s
         detect = self.params.deadlock_detect_s
         cap = max(detect, self.params.deadlock_ramp_s)

@@ -10,7 +10,11 @@ drop back to a small random tie-breaker at the goal, so no drone waits forever.
 
 Changes for flying drones (`skysim.safety.routes` flies the plan through the CBF):
 
-- Ties in distance prefer a free cell over an occupied one (fewer pushes, less wandering).
+- Ties in distance: a pushed drone steps aside rather than on in its pusher's direction,
+  then a free cell beats an occupied one (fewer pushes, less wandering). Without the first
+  rule two drones that must trade places in a column shuttle up and down it forever (the
+  N = 1000 random permutation on six levels: 98.6 % home after 300 steps; with it, all
+  home at step 51).
 - No rotations: a drone may not enter the cell of a drone whose own move is still being
   decided (it is the parent of the chain). Every cycle of drones moving into each other's
   cells needs such a move, so the plan never asks a ring of drones to move at once, which
@@ -70,25 +74,20 @@ class PibtPlanner:
         return self.current.copy()
 
     def _candidates(self, drone: int, parent: int) -> list[int]:
+        """The cells drone may take, best first: nearest its goal by the distance table;
+        among equals a drone pushed by ``parent`` steps aside rather than on in the
+        parent's direction (pushed straight on, two drones that must trade places shuttle
+        back and forth along the line forever), then free cells before occupied ones."""
         here = self._current[drone]
         banned = self._current[parent] if parent >= 0 else -1
         options = [v for v in self._adjacent[here] if v != banned]
         if parent < 0:
             options.append(here)
-        cost, tie = self._distance[drone], self._tie
         ahead = 2 * here - banned if parent >= 0 else -1  # the parent's direction, onwards
-        options.sort(key=lambda v: (cost[v], self._crowding(here, v), v != ahead, tie[v]))
+        cost, occupant, tie = self._distance[drone], self._occupant, self._tie
+        options.sort(key=lambda v: (cost[v], v == ahead, occupant[v] >= 0 and v != here,
+                                    tie[v]))
         return options
-
-    def _crowding(self, here: int, cell: int) -> int:
-        """0: cell free (or staying); 1: its drone leaves straight ahead or is undecided;
-        2: its drone turns away (following it costs the ~0.3 s a turn needs to open a
-        0.8 m gap)."""
-        other = self._occupant[cell]
-        if other < 0 or cell == here:
-            return 0
-        after = self._next[other]
-        return 2 if after >= 0 and after - cell != cell - here else 1
 
     def _choose(self, drone: int, parent: int, depth: int) -> bool:
         """PIBT for one drone; True if it found a cell (a top-level call always does)."""

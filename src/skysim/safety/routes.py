@@ -27,6 +27,7 @@ drones not yet home then finish reactively.
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from skysim.cbf_params import CbfParams
 from skysim.config import Geofence
@@ -37,7 +38,11 @@ ADVANCE_M = 0.05
 """A drone this close to its waypoint may head on to the next one, m (small: drones keep
 to the lattice edges, which pass every other cell at >= 1.118 spacings)."""
 SNAP_M = 0.25
-"""Positions and goals must lie this close to their cells for routes to be used, m."""
+"""Positions and goals must lie this close to their cells' columns (in X and Y) for routes
+to be used, m; in Z any level offset (at most half the level spacing) is flown at the
+start and at the end."""
+EXIT_MARGIN_M = 0.05
+"""Extra clearance around an exact goal before its drone may leave the lattice, m."""
 STALL_S = 20.0
 """No new waypoint for anyone for this long abandons the plan, s."""
 HOME_SHARE = 0.95
@@ -62,7 +67,9 @@ class RoutePlan:
         self.planned = 0
         self.target = np.zeros(n, dtype=np.int64)
         self.abandoned = False
+        self.started = False
         self._since_advance = 0.0
+        self._near_goal: list[list[int]] | None = None
 
     @property
     def complete(self) -> bool:
@@ -70,8 +77,31 @@ class RoutePlan:
         return self.planner.done or self.planned >= self.max_steps
 
     def finished(self) -> np.ndarray:
-        """(N,) bool: drones at the end of a complete plan (they fly reactively now)."""
+        """(N,) bool: drones at the end of a complete plan."""
         return (self.target >= self.planned) & self.complete
+
+    def released(self, r_safe: float) -> np.ndarray:
+        """(N,) bool: finished drones that may leave the lattice for their exact goals
+        (then they fly reactively). A goal off its cell (up to half a level) can lie
+        closer than r_safe to a neighbouring cell other drones still have to pass, so a
+        drone home in its goal cell leaves only once no unfinished drone's remaining path
+        uses a cell within r_safe + EXIT_MARGIN_M of its goal; a drone the plan did not
+        bring home leaves only when everyone has finished."""
+        done = self.finished()
+        if done.all():
+            return done
+        steps = np.arange(self.planned + 1)[:, None]
+        ahead = (steps >= self.target[None, :]) & ~done[None, :]
+        in_use = np.zeros(self.centres.shape[0], dtype=bool)
+        in_use[self.cells[: self.planned + 1][ahead]] = True
+        if self._near_goal is None:
+            tree = cKDTree(self.centres)
+            self._near_goal = tree.query_ball_point(self.goals, r_safe + EXIT_MARGIN_M)
+        home = self.cells[self.planned] == self.goal_cells
+        free = np.array([home[i] and not in_use[[c for c in self._near_goal[i]
+                                                  if c != self.goal_cells[i]]].any()
+                         if done[i] else False for i in range(done.size)])
+        return done & free
 
     def plan(self) -> None:
         """Plan every lattice step (until all drones are home or the step limit)."""
@@ -99,6 +129,9 @@ class RoutePlan:
         """Move each drone's waypoint on as far as the dependency rule allows."""
         moved = False
         ready = np.linalg.norm(positions - self.waypoints(), axis=1) <= ADVANCE_M
+        if not self.started:  # everyone first settles on its start cell
+            self.started = bool(ready.all())
+            ready &= self.started
         for _ in range(self.max_steps):
             entering, clear = self._next_step()
             step = (self.target < self.planned) & (~entering | (ready & clear))
@@ -124,7 +157,10 @@ class RoutePlan:
     def nominal(self, positions: np.ndarray, v_max: float, dt: float) -> np.ndarray:
         """(N, 3) m/s straight at the current waypoints at full speed, landing on the
         waypoint within the tick (the velocity is re-chosen every tick, and the CBF
-        certifies it, so a drone whose next step is not clear yet simply stops there)."""
+        certifies it, so a drone whose next step is not clear yet simply stops there).
+        Steering back onto the lattice edge after the CBF pushed a drone sideways was
+        tried and is worse (N = 1000 random permutation: 92 % -> 39 % arrived): the push
+        is how a follower gets round a leader turning away."""
         error = self.waypoints() - positions
         distance = np.linalg.norm(error, axis=1)
         speed = np.minimum(v_max, distance / dt)
@@ -142,14 +178,16 @@ def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
     the centre: 95 % home at step ~100 of a 42-step distance).
     """
     spacing = params.route_spacing_m
-    lattice = build_lattice(fence, spacing, fit_offset(goals, spacing))
+    lattice = build_lattice(fence, spacing, params.route_level_spacing_m,
+                            fit_offset(goals, spacing))
     if lattice.size < positions.shape[0]:
         return None, "more drones than lattice cells"
     start, start_error = lattice.cells_of(positions)
     goal_cells, goal_error = lattice.cells_of(goals)
-    snapped = max(start_error.max(initial=0.0), goal_error.max(initial=0.0)) <= SNAP_M
+    sideways = np.concatenate([start_error[:, :2], goal_error[:, :2]]).max(initial=0.0)
     n = positions.shape[0]
-    if not snapped or np.unique(start).size < n or np.unique(goal_cells).size < n:
+    distinct = np.unique(start).size == n and np.unique(goal_cells).size == n
+    if sideways > SNAP_M or not distinct or (start < 0).any() or (goal_cells < 0).any():
         return None, "positions or goals not on distinct lattice cells"
     distance = distance_tables(lattice, lane_costs(lattice, params.route_against_cost),
                                goal_cells)
@@ -166,6 +204,4 @@ def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
 
 def lattice_distance(lattice: Lattice, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(N,) int: moves between cells a and b (N,) int without obstacles (L1 in cells)."""
-    ga = np.rint((lattice.centres[a] - lattice.origin) / lattice.spacing)
-    gb = np.rint((lattice.centres[b] - lattice.origin) / lattice.spacing)
-    return np.abs(ga - gb).sum(axis=1).astype(np.int64)
+    return np.abs(lattice.grid[a] - lattice.grid[b]).sum(axis=1)
