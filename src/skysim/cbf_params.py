@@ -63,9 +63,10 @@ class CbfParams:
     """Cost of a lattice move against its one-way lane (a move along it costs 1)."""
     route_max_steps: int = 300
     """Longest route plan, lattice steps; drones not home by then finish reactively."""
-    route_stretch: float = 2.0
-    """Routes are flown only if 95 % of the drones are home within this many times the
-    longest lattice distance any drone must cover; else the filter stays reactive."""
+    route_stretch: float = 1.5
+    """Routes are flown only if the plan brings 95 % of the drones home within this many
+    times the longest straight flight (in metres of lattice steps); else the filter stays
+    reactive (see `skysim.safety.routes.fit_routes`)."""
 
     def validate(self) -> None:
         for name in ("gamma", "geofence_gamma"):

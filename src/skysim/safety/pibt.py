@@ -84,10 +84,20 @@ class PibtPlanner:
         if parent < 0:
             options.append(here)
         ahead = 2 * here - banned if parent >= 0 else -1  # the parent's direction, onwards
-        cost, occupant, tie = self._distance[drone], self._occupant, self._tie
-        options.sort(key=lambda v: (cost[v], v == ahead, occupant[v] >= 0 and v != here,
-                                    tie[v]))
+        cost, tie = self._distance[drone], self._tie
+        aside = bool(here == self.goals[drone])  # pushed out of its goal: step aside
+        options.sort(key=lambda v: (cost[v], (v == ahead) == aside,
+                                    self._crowding(here, v), tie[v]))
         return options
+
+    def _crowding(self, here: int, cell: int) -> int:
+        """0: cell free (or staying); 1: its drone is undecided or leaves straight on;
+        2: its drone turns away (following costs the ~0.3 s the turn needs to open r_safe)."""
+        other = self._occupant[cell]
+        if other < 0 or cell == here:
+            return 0
+        after = self._next[other]
+        return 2 if after >= 0 and after - cell != cell - here else 1
 
     def _choose(self, drone: int, parent: int, depth: int) -> bool:
         """PIBT for one drone; True if it found a cell (a top-level call always does)."""

@@ -31,7 +31,7 @@ from scipy.spatial import cKDTree
 
 from skysim.cbf_params import CbfParams
 from skysim.config import Geofence
-from skysim.safety.lattice import Lattice, build_lattice, distance_tables, fit_offset, lane_costs
+from skysim.safety.lattice import build_lattice, distance_tables, fit_offset, lane_costs
 from skysim.safety.pibt import PibtPlanner
 
 ADVANCE_M = 0.05
@@ -41,8 +41,6 @@ SNAP_M = 0.25
 """Positions and goals must lie this close to their cells' columns (in X and Y) for routes
 to be used, m; in Z any level offset (at most half the level spacing) is flown at the
 start and at the end."""
-EXIT_MARGIN_M = 0.05
-"""Extra clearance around an exact goal before its drone may leave the lattice, m."""
 STALL_S = 20.0
 """No new waypoint for anyone for this long abandons the plan, s."""
 HOME_SHARE = 0.95
@@ -69,7 +67,8 @@ class RoutePlan:
         self.abandoned = False
         self.started = False
         self._since_advance = 0.0
-        self._near_goal: list[list[int]] | None = None
+        self._near_goal: list[np.ndarray] | None = None
+        self._released = np.zeros(n, dtype=bool)
 
     @property
     def complete(self) -> bool:
@@ -81,27 +80,42 @@ class RoutePlan:
         return (self.target >= self.planned) & self.complete
 
     def released(self, r_safe: float) -> np.ndarray:
-        """(N,) bool: finished drones that may leave the lattice for their exact goals
-        (then they fly reactively). A goal off its cell (up to half a level) can lie
-        closer than r_safe to a neighbouring cell other drones still have to pass, so a
-        drone home in its goal cell leaves only once no unfinished drone's remaining path
-        uses a cell within r_safe + EXIT_MARGIN_M of its goal; a drone the plan did not
-        bring home leaves only when everyone has finished."""
+        """(N,) bool: drones that have left the lattice for their exact goals (they fly
+        reactively). A goal off its cell (up to half a level) can lie closer than r_safe
+        to a neighbouring cell, so a drone home in its goal cell leaves only once no cell
+        within r_safe of its goal will be used again: by the remaining path of a drone not
+        finished yet, or by a finished drone still waiting there (else the leaving drone
+        presses it off its cell, through the filter's recovery rows, and it may never get
+        back). A drone the plan did not bring home leaves when everyone has finished.
+        Release is final: nothing enters such a cell again."""
         done = self.finished()
-        if done.all():
-            return done
+        if done.all() or self._released.all():
+            self._released |= done
+            return self._released.copy()
+        if self._near_goal is None:
+            tree = cKDTree(self.centres)
+            near = tree.query_ball_point(self.goals, r_safe)
+            self._near_goal = [np.array([c for c in cells if c != own], dtype=np.int64)
+                               for cells, own in zip(near, self.goal_cells, strict=True)]
         steps = np.arange(self.planned + 1)[:, None]
         ahead = (steps >= self.target[None, :]) & ~done[None, :]
         in_use = np.zeros(self.centres.shape[0], dtype=bool)
         in_use[self.cells[: self.planned + 1][ahead]] = True
-        if self._near_goal is None:
-            tree = cKDTree(self.centres)
-            self._near_goal = tree.query_ball_point(self.goals, r_safe + EXIT_MARGIN_M)
         home = self.cells[self.planned] == self.goal_cells
-        free = np.array([home[i] and not in_use[[c for c in self._near_goal[i]
-                                                  if c != self.goal_cells[i]]].any()
-                         if done[i] else False for i in range(done.size)])
-        return done & free
+        free = done & home & ~self._released
+        free[free] = [not in_use[self._near_goal[i]].any() for i in np.flatnonzero(free)]
+        waiting = np.full(self.centres.shape[0], -1, dtype=np.int64)
+        stay = done & ~self._released
+        waiting[self.goal_cells[stay]] = np.flatnonzero(stay)
+        changed = True
+        while changed:  # a drone still waiting near a goal keeps that goal's drone waiting
+            changed = False
+            for i in np.flatnonzero(free):
+                others = waiting[self._near_goal[i]]
+                if ((others >= 0) & ~free[np.maximum(others, 0)]).any():
+                    free[i], changed = False, True
+        self._released |= free
+        return self._released.copy()
 
     def plan(self) -> None:
         """Plan every lattice step (until all drones are home or the step limit)."""
@@ -172,10 +186,13 @@ def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
     """A complete route plan from positions to goals (N, 3) m, or None, with the reason.
 
     None when they do not sit on distinct cells of one lattice within SNAP_M, or when the
-    plan is poor: HOME_SHARE of the drones home only after more than ``route_stretch``
-    times the longest lattice distance any drone must cover (then the swarm is better off
-    flying reactively; measured on the N = 1000 antipodal swap, whose every path crosses
-    the centre: 95 % home at step ~100 of a 42-step distance).
+    plan is slow: HOME_SHARE of the drones home only after more lattice steps (of
+    ``route_spacing_m``) than ``route_stretch`` times the longest straight flight, m. A
+    slow plan means either heavy crossing traffic the lattice cannot organise (the
+    N = 1000 antipodal swap, every path through the centre: 66 steps for 57 m, routed 0 %
+    arrive in 120 s, reactive 38 %) or an easy reconfiguration the reactive filter flies
+    straight (the N = 1000 formation change: 12 steps for 6.7 m, routed 51 s, reactive
+    14 s); the N = 1000 random permutation plans 38 steps for 27 m.
     """
     spacing = params.route_spacing_m
     lattice = build_lattice(fence, spacing, params.route_level_spacing_m,
@@ -195,13 +212,8 @@ def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
     plan = RoutePlan(lattice.centres, start, goal_cells, goals, planner,
                      params.route_max_steps)
     plan.plan()
-    longest = lattice_distance(lattice, start, goal_cells).max(initial=0)
-    if plan.home_step() > params.route_stretch * max(longest, 1):
-        return None, (f"plan too slow: {HOME_SHARE:.0%} home at step {plan.home_step()}, "
-                      f"longest distance {longest} steps")
+    straight = float(np.linalg.norm(goals - positions, axis=1).max(initial=0.0))
+    if plan.home_step() * spacing > params.route_stretch * max(straight, spacing):
+        return None, (f"plan too slow: {HOME_SHARE:.0%} home after {plan.home_step()} "
+                      f"lattice steps, the longest straight flight is {straight:.1f} m")
     return plan, "routes planned"
-
-
-def lattice_distance(lattice: Lattice, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(N,) int: moves between cells a and b (N,) int without obstacles (L1 in cells)."""
-    return np.abs(lattice.grid[a] - lattice.grid[b]).sum(axis=1)
