@@ -45,3 +45,21 @@ def test_no_climb_above_the_ceiling():
     climbs = r.bias(p, g, nominal)[:, 2] - dl.rotate_right(nominal, r.angles())[:, 2]
     assert abs(climbs[0]) < 1e-12
     assert np.isclose(climbs[1], dl.CLIMB_MPS * 0.5)
+
+
+def test_a_drone_held_only_by_the_fence_is_never_deadlocked():
+    # on the fence face y = y_max with its goal straight above: once marked deadlocked,
+    # the right-hand turn points its vertical nominal at the fence; with no neighbour
+    # rows its timer must run down so it climbs instead of pressing into the wall
+    from skysim.backends.kinematic import KinematicBackend
+    from skysim.safety.cbf import CbfFilter
+
+    start = np.array([[0.0, BASE.geofence.y_max, 0.4], [5.0, 0.0, 1.0]])
+    goals = np.array([[0.0, BASE.geofence.y_max, 2.0], [5.0, 0.0, 1.0]])
+    safety, backend = CbfFilter(BASE), KinematicBackend(velocity_lag_s=0.0)
+    state = backend.reset(start)
+    safety.filter(state, goals, BASE.sim.dt)
+    safety.deadlock.blocked_s[0] = BASE.cbf.deadlock_detect_s
+    for _ in range(200):
+        state = backend.step(safety.filter(state, goals, BASE.sim.dt).velocities, BASE.sim.dt)
+    assert np.linalg.norm(state.positions[0] - goals[0]) < BASE.sim.goal_tolerance_m

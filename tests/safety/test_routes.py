@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import replace
 
 import numpy as np
+import pytest
 from scipy.spatial.distance import pdist
 
 from skysim.backends.kinematic import KinematicBackend
@@ -102,3 +103,34 @@ def test_small_swarms_and_route_off_never_plan():
         safety = CbfFilter(replace(CONFIG, cbf=cbf))
         result = safety.filter(KinematicBackend().reset(start), goals, CONFIG.sim.dt)
         assert safety.routes is None and result.info["routes"] == "reactive"
+
+
+@pytest.mark.parametrize("seed", [2, 3, 7])
+def test_drones_leave_the_lattice_only_when_no_one_will_use_a_cell_near_their_goal(seed):
+    start, goals = permutation_case(60, seed=seed)  # goals 0.2-0.35 m off their levels
+    plan, _ = fit_routes(start, goals, CONFIG.cbf, SMALL)
+    assert plan is not None
+    r_safe = CONFIG.apf.r_min + CONFIG.cbf.margin_m
+    positions, before = plan.centres[plan.cells[0]].copy(), np.zeros(60, dtype=bool)
+    rng = np.random.default_rng(1)
+    for _ in range(5000):
+        plan.advance(positions, 0.05)
+        released = plan.released(r_safe)
+        assert (released >= before).all()  # release is final
+        before = released
+        cells = plan.cells[plan.target, np.arange(60)]
+        held = ~released
+        # every cell a drone still on the lattice sits in or will use stays clear of the
+        # goals of the drones that left
+        steps = np.arange(plan.planned + 1)[:, None] >= plan.target[None, :]
+        future = np.unique(plan.cells[: plan.planned + 1][steps & held[None, :]])
+        for i in np.flatnonzero(released):
+            d = np.linalg.norm(plan.centres[future] - goals[i], axis=1)
+            own = future == plan.goal_cells[i]
+            assert (d[~own] >= r_safe).all()
+        moving = rng.random(60) < 0.6
+        target = np.where(released[:, None], goals, plan.centres[cells])
+        positions = np.where(moving[:, None], target, positions)
+        if released.all():
+            break
+    assert before.all()

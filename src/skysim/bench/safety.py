@@ -9,7 +9,9 @@ speed for its stall time), or ``--max-time`` passes. Measured per run:
 - converged_fraction: share of drones within the goal tolerance at the end;
 - convergence_time_s: time until all were (None if never);
 - deadlocks: drones stopped (speed < stall speed) short of their goals at the end;
-- tick_ms_p50 / p99: wall time of ``filter.filter`` alone, ms, in this process;
+- tick_ms_p50 / p99 / max: wall time of ``filter.filter`` alone, ms, in this process (the
+  max includes the one tick in which the cbf filter plans lattice routes);
+- traffic (cbf): "routes planned", "reactive" or why routes were not used;
 - intervention_mps: mean over drone-ticks of |u - u_nominal|, with u_nominal the clamped
   APF attraction (what every filter starts from), m/s.
 
@@ -100,8 +102,10 @@ def run_case(case: Case, filter_name: str, config: Config, max_time_s: float
         "deadlocks_detected": info.get("deadlocks_detected"),
         "tick_ms_p50": float(np.percentile(times, 50)),
         "tick_ms_p99": float(np.percentile(times, 99)),
+        "tick_ms_max": float(times.max()),
         "intervention_mps": change / ticks, "ticks": ticks, "sim_time_s": ticks * dt,
         "goals_spaced": case.spaced, "solver": info.get("solver"),
+        "traffic": info.get("routes"),
     }
 
 
