@@ -23,9 +23,10 @@ def test_bench_safety_runs_small_and_writes_json_and_markdown(tmp_path, capsys):
     assert cbf["collisions"] == 0 and cbf["d_min_m"] >= 0.79
     assert cbf["converged_fraction"] == 1.0 and cbf["meets_targets"]
     assert not rows[("converge", "cbf")]["goals_spaced"]
-    for key in ("tick_ms_p50", "tick_ms_p99", "intervention_mps", "deadlocks",
+    for key in ("tick_ms_p50", "tick_ms_p99", "tick_ms_max", "intervention_mps", "deadlocks",
                 "convergence_time_s"):
         assert key in cbf
+    assert cbf["traffic"] == "reactive" and cbf["tick_ms_max"] >= cbf["tick_ms_p99"]
     assert "| scenario |" in (out / "results.md").read_text()
     assert json.loads((out / "results.json").read_text())["results"]
 
@@ -46,3 +47,19 @@ def test_targets_need_zero_collisions_and_arrival():
     assert not meets_targets({**row, "tick_ms_p99": 60.0}, 0.8)
     assert not meets_targets({**row, "converged_fraction": 0.9}, 0.8)
     assert not meets_targets({**row, "d_min_m": 0.78}, 0.8)
+
+
+def test_figures_show_tick_time_separation_and_arrival(tmp_path):
+    from PIL import Image
+
+    from skysim.bench.safety import run_safety_bench
+    from skysim.bench.safety_report import write_figures
+
+    report = run_safety_bench([3, 10], ["cbf", "none"], ["swap-opposite", "converge"],
+                              max_time_s=20.0)
+    files = write_figures(tmp_path, report)
+    assert [f.name for f in files] == ["safety_ticks.png", "safety_dmin.png",
+                                       "safety_arrived.png"]
+    for f in files:
+        with Image.open(f) as image:
+            assert image.size[0] > 300 and image.size[1] > 200

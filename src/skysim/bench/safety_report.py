@@ -2,8 +2,9 @@
 
 safety_ticks.png: filter tick time p99 (ms) against N per filter, log-log, with the 50 ms
 budget of a 20 Hz tick. safety_dmin.png: d_min (m) against N per filter (the worst
-scenario at each N), with r_min and the collision distance. matplotlib is imported only
-here, inside `write_figures`.
+scenario at each N), with r_min and the collision distance. safety_arrived.png: the share
+of drones that arrived against N, one panel per scenario with spaced goals, with the 99 %
+target. matplotlib is imported only here, inside `write_figures`.
 """
 
 from __future__ import annotations
@@ -63,4 +64,26 @@ def write_figures(out: Path, report: dict[str, Any]) -> list[Path]:
            title="Minimum separation (worst scenario)")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    return [ticks, _save(fig, out / "safety_dmin.png")]
+    return [ticks, _save(fig, out / "safety_dmin.png"), arrival_figure(out, report)]
+
+
+def arrival_figure(out: Path, report: dict[str, Any]) -> Path:
+    """safety_arrived.png: arrived share (%) against N per filter, a panel per scenario."""
+    from skysim.telemetry.plots import _figure, _save
+
+    rows = [r for r in report["results"] if r["goals_spaced"]]
+    scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
+    fig = _figure((3.2 * max(1, len(scenarios)), 3.4))
+    for k, scenario in enumerate(scenarios):
+        ax = fig.add_subplot(1, len(scenarios), k + 1)
+        for name in dict.fromkeys(r["filter"] for r in rows):
+            mine = sorted((r["drones"], 100.0 * r["converged_fraction"]) for r in rows
+                          if r["scenario"] == scenario and r["filter"] == name)
+            if mine:
+                ax.plot(*zip(*mine, strict=True), "o-", label=name)
+        ax.axhline(99.0, color="red", ls="--", lw=1.0, label="99 % target")
+        ax.set(xscale="log", ylim=(0, 104), xlabel="drones N", title=scenario)
+        ax.set_ylabel("arrived in time (%)" if k == 0 else "")
+        ax.grid(alpha=0.3)
+    fig.axes[0].legend(fontsize=7, loc="lower left")
+    return _save(fig, out / "safety_arrived.png")

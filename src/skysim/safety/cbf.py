@@ -35,10 +35,13 @@ x_k+ - lower_k >= (1 - gamma_f)(x_k - lower_k) and the same for the upper face, 
 intersected with |u_k| <= v_max. Speed limit: |u_i| <= v_max (3).
 
 Solvers (`skysim.safety.cbf_solvers`):
-- decentralised (any N, the default above ``cbf.osqp_max_drones``): row (1) is split
-  reciprocally, n_ij . u_i >= -b_ij / 2 for drone i and -n_ij . u_j >= -b_ij / 2 for j;
-  the two halves add up to (1). Each drone then solves its own QP min |u_i - u0_i|^2 s.t.
-  its half-rows and (2); the ball (3) is applied by radial scaling afterwards, which keeps
+- decentralised (any N, the default above ``cbf.osqp_max_drones``): row (1) is shared
+  out, n_ij . u_i >= -w b_ij for drone i and -n_ij . u_j >= -(1 - w) b_ij for j, which add
+  up to (1) for any w in [0, 1]; w follows how fast each nominal closes the gap
+  (`split_rows`), so a drone flying away from a follower keeps only "do not approach" and
+  the follower may use the rest (reciprocal halves, w = 1/2, when neither closes it).
+  Each drone then solves its own QP min |u_i - u0_i|^2 s.t. its shares and (2); the
+  ball (3) is applied by radial scaling afterwards, which keeps
   every row because each row's feasible set is convex and holds u = 0. A certificate step
   scales any drone whose approximate solution misses a row, so the output is always
   feasible.
@@ -48,8 +51,15 @@ Solvers (`skysim.safety.cbf_solvers`):
   scaling. If OSQP fails, ``info["solver_failed"]`` says so and the decentralised answer
   (always feasible) is flown instead.
 
+Traffic (`skysim.safety.routes`): from ``cbf.route_min_drones`` drones up, when the
+positions and goals sit on distinct cells of one lattice and a PIBT plan on it is quick
+enough, the nominal of each drone is its next lattice waypoint instead of the attraction;
+the rows above certify those commands exactly as they certify the attraction.
+
 Report: ``info`` carries ``intervention_mps`` (N,) = |u_out - u_nominal| per drone, m/s,
-pair and active-row counts, the solver used and its residuals; ``active`` marks drones
+pair and active-row counts, ``neighbour_rows`` (N,) (pair rows per drone), the solver
+used and its residuals, ``routes`` (the traffic mode) and ``on_route`` (drones flying a
+lattice route); ``active`` marks drones
 whose command the filter changed by more than ACTIVE_EPS_MPS.
 """
 

@@ -1,9 +1,11 @@
 """Deadlock detection and resolution for reactive safety filters (used by the CBF filter).
 
 A drone is *blocked* in a tick when it is farther than the goal tolerance from its goal,
-its nominal speed is not negligible, the safety filter changed its command (|u - u_bias| >
-BLOCK_EPS_MPS) and its speed towards the goal, u . u0 / |u0|, is below
-``cbf.deadlock_progress`` |u0|. Each drone keeps a blocked time b_i (s): it grows by dt
+its nominal speed is not negligible, it has a neighbour row in the filter, the filter
+changed its command (|u - u_bias| > BLOCK_EPS_MPS) and its speed towards the goal,
+u . u0 / |u0|, is below ``cbf.deadlock_progress`` |u0|. (A drone held only by the
+geofence is not in a deadlock: turning its nominal would only aim it at the fence.)
+Each drone keeps a blocked time b_i (s): it grows by dt
 while blocked, up to max(detect, ramp), and decays by DECAY_RATE dt otherwise
 (hysteresis, so the bias fades out smoothly and quickly once the drone is free).
 A drone blocked for ``cbf.deadlock_detect_s`` counts as one detected deadlock.
