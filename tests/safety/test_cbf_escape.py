@@ -37,8 +37,10 @@ def test_only_deadlocked_drones_with_free_air_above_climb():
 
 
 def test_no_climb_above_the_ceiling():
-    # goals top at 2 m: the ceiling is min(2 + 1, z_max - 1) = 2.5 m with z_max = 3.5.
-    p = np.array([[0.0, 0.0, 2.6], [5.0, 0.0, 2.0]])
+    # goals top at 2 m, z_max 3.5 m: the ceiling is min(2 + ESCAPE_ABOVE_M,
+    # 3.5 - ESCAPE_BELOW_TOP_M)
+    ceiling = min(2.0 + dl.ESCAPE_ABOVE_M, 3.5 - dl.ESCAPE_BELOW_TOP_M)
+    p = np.array([[0.0, 0.0, ceiling + 0.1], [5.0, 0.0, ceiling - 0.5]])
     g = np.array([[3.0, 0.0, 2.0], [8.0, 0.0, 2.0]])
     nominal = np.tile((0.5, 0.0, 0.0), (2, 1))
     r = resolver(np.array([True, True]), z_max=3.5)

@@ -27,7 +27,7 @@ instead, so conflicts between layers are resolved the same way.
 Escape upwards: a deadlocked drone whose air 1 m above is free (no drone within
 ABOVE_CLEAR r_min of that point, `free_above`) also climbs, at CLIMB_MPS times
 min(1, ceiling - z), up to ceiling = min(highest goal + ESCAPE_ABOVE_M, geofence top -
-ESCAPE_ABOVE_M): a dense pack a few layers deep boxes its drones in sideways, but the air
+ESCAPE_BELOW_TOP_M): a dense pack a few layers deep boxes its drones in sideways, but the air
 above it is free, so a drone that cannot get past its neighbours goes over them. Again
 only the nominal changes. Measured at N = 1000 (3 layers): 27 -> 39 % arrived in the
 lattice swap, 35 -> 52 % in the random permutation, after 120 s.
@@ -63,8 +63,11 @@ STEEP = 0.3
 CLIMB_MPS = 0.3
 """A deadlocked drone climbs at up to this speed (times min(1, ceiling - z)), m/s: the
 pack is a few layers deep and the free air above it lets a boxed-in drone out."""
-ESCAPE_ABOVE_M = 1.0
-"""Deadlocked drones climb up to this far above the highest goal, m."""
+ESCAPE_ABOVE_M = 1.6
+"""Deadlocked drones climb up to this far above the highest goal, m ..."""
+ESCAPE_BELOW_TOP_M = 0.5
+"""... and at least this far below the geofence top, m (1 m and 1 m before: the N = 1000
+lattice swap arrived 38 % in 120 s; with 1.6 m and 0.5 m, 44 %)."""
 ABOVE_CLEAR = 1.0
 """A deadlocked drone climbs only if no drone lies within this many r_min of the point
 1 m above it (below 1 m / r_min, so the drone itself never counts)."""
@@ -166,7 +169,7 @@ class DeadlockResolver:
         if stuck.any():
             biased = biased + yield_velocities(positions, goals, stuck, self.tolerance_m)
             if CLIMB_MPS > 0:
-                ceiling = min(goals[:, 2].max() + ESCAPE_ABOVE_M, self.z_max - ESCAPE_ABOVE_M)
+                ceiling = min(goals[:, 2].max() + ESCAPE_ABOVE_M, self.z_max - ESCAPE_BELOW_TOP_M)
                 climb = CLIMB_MPS * np.clip(ceiling - positions[stuck, 2], 0.0, 1.0)
                 climb *= free_above(positions, np.flatnonzero(stuck), self.r_min)
                 biased = biased.copy()
