@@ -67,23 +67,34 @@ def write_figures(out: Path, report: dict[str, Any]) -> list[Path]:
     return [ticks, _save(fig, out / "safety_dmin.png"), arrival_figure(out, report)]
 
 
+MARKERS = ("o", "s", "^", "D", "v")
+
+
 def arrival_figure(out: Path, report: dict[str, Any]) -> Path:
-    """safety_arrived.png: arrived share (%) against N per filter, a panel per scenario."""
+    """safety_arrived.png: arrived share (%) against N per filter, one panel per scenario
+    with spaced goals run at several sizes; runs with collisions are left out (arriving
+    by flying through each other is not arriving)."""
     from skysim.telemetry.plots import _figure, _save
 
-    rows = [r for r in report["results"] if r["goals_spaced"]]
-    scenarios = list(dict.fromkeys(r["scenario"] for r in rows))
-    fig = _figure((3.2 * max(1, len(scenarios)), 3.4))
+    rows = [r for r in report["results"] if r["goals_spaced"] and r["collisions"] == 0]
+    sizes: dict[str, set[int]] = {}
+    for r in rows:
+        sizes.setdefault(r["scenario"], set()).add(r["drones"])
+    scenarios = [name for name, n in sizes.items() if len(n) > 1] or list(sizes)
+    fig = _figure((3.4 * max(1, len(scenarios)), 3.4))
+    filters = list(dict.fromkeys(r["filter"] for r in rows))
     for k, scenario in enumerate(scenarios):
-        ax = fig.add_subplot(1, len(scenarios), k + 1)
-        for name in dict.fromkeys(r["filter"] for r in rows):
+        ax = fig.add_subplot(1, max(1, len(scenarios)), k + 1)
+        for f, name in enumerate(filters):
             mine = sorted((r["drones"], 100.0 * r["converged_fraction"]) for r in rows
                           if r["scenario"] == scenario and r["filter"] == name)
             if mine:
-                ax.plot(*zip(*mine, strict=True), "o-", label=name)
-        ax.axhline(99.0, color="red", ls="--", lw=1.0, label="99 % target")
+                ax.plot(*zip(*mine, strict=True), marker=MARKERS[f % len(MARKERS)],
+                        ls="-", ms=7 - 1.5 * f, label=name)
+        ax.axhline(99.0, color="black", ls="--", lw=1.0, label="99 % target")
         ax.set(xscale="log", ylim=(0, 104), xlabel="drones N", title=scenario)
-        ax.set_ylabel("arrived in time (%)" if k == 0 else "")
+        ax.set_ylabel("arrived, collision-free runs (%)" if k == 0 else "")
         ax.grid(alpha=0.3)
-    fig.axes[0].legend(fontsize=7, loc="lower left")
+    if fig.axes:
+        fig.axes[0].legend(fontsize=7, loc="lower left")
     return _save(fig, out / "safety_arrived.png")
