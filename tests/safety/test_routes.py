@@ -12,7 +12,7 @@ from skysim.backends.kinematic import KinematicBackend
 from skysim.config import Config, Geofence
 from skysim.safety import routes
 from skysim.safety.cbf import CbfFilter
-from skysim.safety.routes import fit_routes
+from skysim.safety.route_builder import fit_routes
 
 SMALL = Geofence(x_min=-3.0, x_max=3.0, y_min=-3.0, y_max=3.0, z_min=0.2, z_max=3.0,
                  min_safe_altitude_m=0.5)
@@ -82,7 +82,8 @@ def test_a_dense_permutation_flies_its_routes_safely_and_everyone_arrives():
         closest = min(closest, pdist(state.positions).min())
         if np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m:
             break
-    assert notes == {"routes planned"}
+    assert notes == {"planning routes", "routes planned"}
+    assert result.info["routes"] == "routes planned"
     assert closest >= CONFIG.apf.r_min + CONFIG.cbf.margin_m - 1e-6
     assert np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m
 
@@ -134,3 +135,26 @@ def test_drones_leave_the_lattice_only_when_no_one_will_use_a_cell_near_their_go
         if released.all():
             break
     assert before.all()
+
+
+def test_the_plan_is_made_in_slices_while_the_swarm_holds_position():
+    from skysim.safety import route_builder
+
+    start, goals = permutation_case(70, seed=6)
+    safety, backend = CbfFilter(CONFIG), KinematicBackend(velocity_lag_s=0.0)
+    state, dt, ticks = backend.reset(start), CONFIG.sim.dt, 0
+    while True:
+        result = safety.filter(state, goals, dt)
+        if result.info["routes"] != "planning routes":
+            break
+        ticks += 1
+        inside = (np.abs(state.positions[:, :2]) <= 3.0).all(axis=1)  # jitter crosses the fence
+        assert np.abs(result.velocities[inside]).max() == 0.0
+        state = backend.step(result.velocities, dt)
+    plan = safety.routes
+    assert result.info["routes"] == "routes planned" and plan is not None
+    tables = -(-np.unique(plan.goal_cells).size // route_builder.TABLE_GOALS_PER_TICK)
+    steps = -(-plan.planned // route_builder.PLAN_STEPS_PER_TICK)
+    assert ticks == tables + 1 + steps - 1  # tables, the planner, its steps; the last slice
+    # and the first flight share a tick
+    assert ticks > 1

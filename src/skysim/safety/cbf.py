@@ -78,7 +78,8 @@ from skysim.safety.apf import attraction, candidate_pairs, check_inputs, row_nor
 from skysim.safety.base import FILTERS
 from skysim.safety.cbf_solvers import solve_decentralised, solve_osqp
 from skysim.safety.deadlock import DeadlockResolver
-from skysim.safety.routes import RoutePlan, fit_routes
+from skysim.safety.route_builder import RouteBuilder, start_routes
+from skysim.safety.routes import RoutePlan
 from skysim.types import FilterResult, SwarmState
 
 SHARE_EPS_MPS = 0.05
@@ -209,6 +210,7 @@ class CbfFilter:
         self.deadlock = DeadlockResolver(self.cbf, self.apf.r_min, config.sim.goal_tolerance_m,
                                          self.fence.z_max)
         self.routes: RoutePlan | None = None
+        self.route_builder: RouteBuilder | None = None
         self.route_note = "reactive"
         self._routes_key: bytes | None = None
 
@@ -243,9 +245,19 @@ class CbfFilter:
         key = g.tobytes()
         if key != self._routes_key:
             self._routes_key, self.routes, self.route_note = key, None, "reactive"
+            self.route_builder = None
             dense = self.cbf.route == "auto" and p.shape[0] >= self.cbf.route_min_drones
             if dense:
-                self.routes, self.route_note = fit_routes(p, g, self.cbf, self.fence)
+                self.route_builder, why = start_routes(p, g, self.cbf, self.fence)
+                self.route_note = why
+        builder = self.route_builder
+        if builder is not None:  # planning: the swarm holds position
+            builder.work()
+            self.route_note = builder.note
+            if not builder.finished:
+                nominal[:] = 0.0
+                return np.ones(p.shape[0], dtype=bool)
+            self.routes, self.route_builder = builder.plan, None
         plan = self.routes
         if plan is None or plan.abandoned:
             if plan is not None:

@@ -120,15 +120,21 @@ def lane_costs(lattice: Lattice, against: float) -> np.ndarray:
     return costs
 
 
-def distance_tables(lattice: Lattice, costs: np.ndarray, goal_cells: np.ndarray
-                    ) -> np.ndarray:
-    """(N, V) lane-weighted cost from every cell to each drone's goal cell (Dijkstra on
-    the reversed move graph, once per distinct goal)."""
+def move_graph(lattice: Lattice, costs: np.ndarray) -> csr_matrix:
+    """The reversed move graph (V, V), weighted by ``costs`` (V, 6): Dijkstra from a goal
+    cell on it gives every cell's cost to reach that goal."""
     rows = np.repeat(np.arange(lattice.size), 6)
     cols = lattice.neighbours.ravel()
     valid = cols >= 0
     graph = csr_matrix((costs.ravel()[valid], (rows[valid], cols[valid])),
                        shape=(lattice.size, lattice.size))
+    return graph.T.tocsr()
+
+
+def distance_tables(lattice: Lattice, costs: np.ndarray, goal_cells: np.ndarray
+                    ) -> np.ndarray:
+    """(N, V) lane-weighted cost from every cell to each drone's goal cell (Dijkstra on
+    the reversed move graph, once per distinct goal)."""
     goals, which = np.unique(goal_cells, return_inverse=True)
-    to_goal = shortest_path(graph.T.tocsr(), method="D", indices=goals)
+    to_goal = shortest_path(move_graph(lattice, costs), method="D", indices=goals)
     return to_goal[which]

@@ -36,16 +36,18 @@ class PibtPlanner:
     """Plans one lattice step per call of `step`.
 
     start_cells, goal_cells: (N,) int, distinct; neighbours: (V, 6) int, -1 for none;
-    distance: (N, V) cost from each cell to each drone's goal.
+    distance: (N, V) cost from each cell to each drone's goal (an array, or its rows as
+    lists, which PIBT reads fastest).
     """
 
     def __init__(self, start_cells: np.ndarray, goal_cells: np.ndarray,
-                 neighbours: np.ndarray, distance: np.ndarray, seed: int = 0) -> None:
+                 neighbours: np.ndarray, distance: np.ndarray | list[list[float]],
+                 seed: int = 0) -> None:
         self.n, self.cells = start_cells.size, neighbours.shape[0]
         self.current = np.asarray(start_cells, dtype=np.int64).copy()
         self.goals = np.asarray(goal_cells, dtype=np.int64)
         self._adjacent = [[int(v) for v in row if v >= 0] for row in neighbours]
-        self._distance = distance.tolist()
+        self._distance = distance.tolist() if isinstance(distance, np.ndarray) else distance
         self._rng = np.random.default_rng(seed)
         self._base = self._rng.random(self.n)
         self.priority = self._base + (self.current != self.goals)

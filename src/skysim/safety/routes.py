@@ -1,9 +1,10 @@
 """The CBF filter's traffic layer: lattice routes for dense swarms, flown through the CBF.
 
-When the drones' positions and goals sit on distinct cells of one lattice (`fit_routes`;
-the spawn grid and its permutations do), a `RoutePlan` plans paths on the lattice with
-PIBT (`skysim.safety.pibt`, lane-weighted distances from `skysim.safety.lattice`), a step
-per tick ahead of the flight, and turns them into nominal velocities: each drone flies
+When the drones' positions and goals sit on distinct cells of one lattice (the spawn grid
+and its permutations do), `skysim.safety.route_builder` plans paths on it with PIBT
+(`skysim.safety.pibt`, lane-weighted distances from `skysim.safety.lattice`), a slice per
+tick while the drones settle on their start cells, and a `RoutePlan` turns them into
+nominal velocities: each drone flies
 straight at its current waypoint w_i at full speed,
 u_i = min(v_max, |w_i - p_i| / dt) (w_i - p_i) / |w_i - p_i|. The CBF then
 certifies every command as before, so the separation guarantee does not depend on the
@@ -29,9 +30,6 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial import cKDTree
 
-from skysim.cbf_params import CbfParams
-from skysim.config import Geofence
-from skysim.safety.lattice import build_lattice, distance_tables, fit_offset, lane_costs
 from skysim.safety.pibt import PibtPlanner
 
 ADVANCE_M = 0.05
@@ -48,7 +46,8 @@ HOME_SHARE = 0.95
 
 
 class RoutePlan:
-    """A PIBT plan on a lattice and its execution state; build with `fit_routes`."""
+    """A PIBT plan on a lattice and its execution state; made by
+    `skysim.safety.route_builder` (`start_routes`, `fit_routes`)."""
 
     def __init__(self, centres: np.ndarray, start: np.ndarray, goal_cells: np.ndarray,
                  goals: np.ndarray, planner: PibtPlanner, max_steps: int) -> None:
@@ -120,6 +119,13 @@ class RoutePlan:
     def plan(self) -> None:
         """Plan every lattice step (until all drones are home or the step limit)."""
         while not self.complete:
+            self.extend(1)
+
+    def extend(self, steps: int) -> None:
+        """Plan up to ``steps`` more lattice steps."""
+        for _ in range(steps):
+            if self.complete:
+                return
             t = self.planned + 1
             now = self.planner.step()
             movers = np.flatnonzero(now != self.cells[t - 1])
@@ -169,51 +175,19 @@ class RoutePlan:
         return entering, clear
 
     def nominal(self, positions: np.ndarray, v_max: float, dt: float) -> np.ndarray:
-        """(N, 3) m/s straight at the current waypoints at full speed, landing on the
-        waypoint within the tick (the velocity is re-chosen every tick, and the CBF
-        certifies it, so a drone whose next step is not clear yet simply stops there).
-        Steering back onto the lattice edge after the CBF pushed a drone sideways was
-        tried and is worse (N = 1000 random permutation: 92 % -> 39 % arrived): the push
-        is how a follower gets round a leader turning away."""
-        error = self.waypoints() - positions
-        distance = np.linalg.norm(error, axis=1)
-        speed = np.minimum(v_max, distance / dt)
-        return error * (speed / np.maximum(distance, 1e-300))[:, None]
+        """(N, 3) m/s straight at the current waypoints (`toward`). The velocity is
+        re-chosen every tick and the CBF certifies it, so a drone whose next step is not
+        clear yet simply stops there. Steering back onto the lattice edge after the CBF
+        pushed a drone sideways was tried and is worse (N = 1000 random permutation:
+        92 % -> 39 % arrived): the push is how a follower gets round a leader turning."""
+        return toward(self.waypoints(), positions, v_max, dt)
 
 
-def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
-               fence: Geofence, seed: int = 0) -> tuple[RoutePlan | None, str]:
-    """A complete route plan from positions to goals (N, 3) m, or None, with the reason.
-
-    None when they do not sit on distinct cells of one lattice within SNAP_M, or when the
-    plan is slow: HOME_SHARE of the drones home only after more lattice steps (of
-    ``route_spacing_m``) than ``route_stretch`` times the longest straight flight, m. A
-    slow plan means either heavy crossing traffic the lattice cannot organise (the
-    N = 1000 antipodal swap, every path through the centre: 66 steps for 57 m, routed 0 %
-    arrive in 120 s, reactive 38 %) or an easy reconfiguration the reactive filter flies
-    straight (the N = 1000 formation change: 12 steps for 6.7 m, routed 51 s, reactive
-    14 s); the N = 1000 random permutation plans 38 steps for 27 m.
-    """
-    spacing = params.route_spacing_m
-    lattice = build_lattice(fence, spacing, params.route_level_spacing_m,
-                            fit_offset(goals, spacing))
-    if lattice.size < positions.shape[0]:
-        return None, "more drones than lattice cells"
-    start, start_error = lattice.cells_of(positions)
-    goal_cells, goal_error = lattice.cells_of(goals)
-    sideways = np.concatenate([start_error[:, :2], goal_error[:, :2]]).max(initial=0.0)
-    n = positions.shape[0]
-    distinct = np.unique(start).size == n and np.unique(goal_cells).size == n
-    if sideways > SNAP_M or not distinct or (start < 0).any() or (goal_cells < 0).any():
-        return None, "positions or goals not on distinct lattice cells"
-    distance = distance_tables(lattice, lane_costs(lattice, params.route_against_cost),
-                               goal_cells)
-    planner = PibtPlanner(start, goal_cells, lattice.neighbours, distance, seed)
-    plan = RoutePlan(lattice.centres, start, goal_cells, goals, planner,
-                     params.route_max_steps)
-    plan.plan()
-    straight = float(np.linalg.norm(goals - positions, axis=1).max(initial=0.0))
-    if plan.home_step() * spacing > params.route_stretch * max(straight, spacing):
-        return None, (f"plan too slow: {HOME_SHARE:.0%} home after {plan.home_step()} "
-                      f"lattice steps, the longest straight flight is {straight:.1f} m")
-    return plan, "routes planned"
+def toward(waypoints: np.ndarray, positions: np.ndarray, v_max: float, dt: float
+           ) -> np.ndarray:
+    """(N, 3) m/s from positions straight at waypoints (N, 3) m at full speed v_max,
+    landing on a waypoint within the tick dt s when it is closer than v_max dt."""
+    error = waypoints - positions
+    distance = np.linalg.norm(error, axis=1)
+    speed = np.minimum(v_max, distance / dt)
+    return error * (speed / np.maximum(distance, 1e-300))[:, None]

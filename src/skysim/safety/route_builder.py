@@ -1,0 +1,122 @@
+"""Planning lattice routes a little per tick, so no 20 Hz tick waits for the whole plan.
+
+Planning N = 1000 routes at once takes about a second (the distance tables, Dijkstra from
+each goal cell, ~0.4 ms per goal; PIBT, ~8 ms per step), and a control loop that stops
+for a second leaves real drones flying their last commands. `RouteBuilder` does the same
+work in fixed slices (TABLE_GOALS_PER_TICK goal tables, then PLAN_STEPS_PER_TICK PIBT
+steps per tick; counted in work, not wall time, so runs stay reproducible) while the
+swarm holds position, then applies the quality gate of `fit_routes`. (Flying to the start
+cells meanwhile was tried: when the plan is then rejected the reactive filter starts from
+the moved drones, and the N = 1000 formation change arrived 99.5 % instead of 100 %.)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.sparse.csgraph import shortest_path
+
+from skysim.cbf_params import CbfParams
+from skysim.config import Geofence
+from skysim.safety.lattice import Lattice, build_lattice, fit_offset, lane_costs, move_graph
+from skysim.safety.pibt import PibtPlanner
+from skysim.safety.routes import HOME_SHARE, SNAP_M, RoutePlan
+
+TABLE_GOALS_PER_TICK = 32
+"""Dijkstra runs (one per distinct goal cell) per tick: ~22 ms at the default fence."""
+PLAN_STEPS_PER_TICK = 3
+"""PIBT steps per tick once the tables are done: ~20 ms at N = 1000."""
+
+
+class RouteBuilder:
+    """Builds one `RoutePlan` over several calls of `work`.
+
+    start, goal_cells: (N,) int distinct cells; goals: (N, 3) m exact goals; straight: m,
+    the longest straight flight (for the gate).
+    """
+
+    def __init__(self, lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray,
+                 goals: np.ndarray, params: CbfParams, straight: float, seed: int = 0
+                 ) -> None:
+        self.lattice, self.start, self.goal_cells, self.goals = lattice, start, goal_cells, goals
+        self.params, self.straight, self.seed = params, straight, seed
+        self._graph = move_graph(lattice, lane_costs(lattice, params.route_against_cost))
+        self._sources, self._which = np.unique(goal_cells, return_inverse=True)
+        self._tables: list[list[float]] = []  # a row per distinct goal, as lists for PIBT
+        self.plan: RoutePlan | None = None
+        self.finished = False
+        self.note = "planning routes"
+
+    def work(self) -> None:
+        """One tick's slice of the planning; sets ``finished``, ``plan`` and ``note``."""
+        if self.finished:
+            return
+        done = len(self._tables)
+        if done < self._sources.size:
+            batch = self._sources[done: done + TABLE_GOALS_PER_TICK]
+            self._tables += shortest_path(self._graph, method="D", indices=batch).tolist()
+            return
+        if self.plan is None:  # a slice of its own: ~15 ms at N = 1000
+            rows = [self._tables[w] for w in self._which.tolist()]
+            planner = PibtPlanner(self.start, self.goal_cells, self.lattice.neighbours, rows,
+                                  self.seed)
+            self.plan = RoutePlan(self.lattice.centres, self.start, self.goal_cells,
+                                  self.goals, planner, self.params.route_max_steps)
+            return
+        self.plan.extend(PLAN_STEPS_PER_TICK)
+        if self.plan.complete:
+            self.finished = True
+            self._judge()
+
+    def _judge(self) -> None:
+        """The quality gate (see `fit_routes`)."""
+        assert self.plan is not None
+        spacing = self.params.route_spacing_m
+        steps = self.plan.home_step()
+        if steps * spacing > self.params.route_stretch * max(self.straight, spacing):
+            self.plan = None
+            self.note = (f"plan too slow: {HOME_SHARE:.0%} home after {steps} lattice "
+                         f"steps, the longest straight flight is {self.straight:.1f} m")
+        else:
+            self.note = "routes planned"
+
+
+def start_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
+                 fence: Geofence, seed: int = 0) -> tuple[RouteBuilder | None, str]:
+    """A builder for routes from positions to goals (N, 3) m, or None with the reason:
+    they do not sit on distinct cells of one lattice within SNAP_M (in X and Y)."""
+    spacing = params.route_spacing_m
+    lattice = build_lattice(fence, spacing, params.route_level_spacing_m,
+                            fit_offset(goals, spacing))
+    if lattice.size < positions.shape[0]:
+        return None, "more drones than lattice cells"
+    start, start_error = lattice.cells_of(positions)
+    goal_cells, goal_error = lattice.cells_of(goals)
+    sideways = np.concatenate([start_error[:, :2], goal_error[:, :2]]).max(initial=0.0)
+    n = positions.shape[0]
+    distinct = np.unique(start).size == n and np.unique(goal_cells).size == n
+    if sideways > SNAP_M or not distinct or (start < 0).any() or (goal_cells < 0).any():
+        return None, "positions or goals not on distinct lattice cells"
+    straight = float(np.linalg.norm(goals - positions, axis=1).max(initial=0.0))
+    builder = RouteBuilder(lattice, start, goal_cells, goals, params, straight, seed)
+    return builder, builder.note
+
+
+def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
+               fence: Geofence, seed: int = 0) -> tuple[RoutePlan | None, str]:
+    """A complete route plan from positions to goals (N, 3) m, or None, with the reason.
+
+    None when they do not sit on distinct cells of one lattice (`start_routes`), or when
+    the plan is slow: HOME_SHARE of the drones home only after more lattice steps (of
+    ``route_spacing_m``) than ``route_stretch`` times the longest straight flight, m. A
+    slow plan means either heavy crossing traffic the lattice cannot organise (the
+    N = 1000 antipodal swap, every path through the centre: 66 steps for 28 m, routed 0 %
+    arrive in 120 s, reactive 44 %) or an easy reconfiguration the reactive filter flies
+    straight (the N = 1000 formation change: 12 steps for 6.7 m, routed 51 s, reactive
+    15 s); the N = 1000 random permutation plans 38 steps for 27 m.
+    """
+    builder, why = start_routes(positions, goals, params, fence, seed)
+    if builder is None:
+        return None, why
+    while not builder.finished:
+        builder.work()
+    return builder.plan, builder.note
