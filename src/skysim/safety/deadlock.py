@@ -67,7 +67,8 @@ ESCAPE_ABOVE_M = 1.6
 """Deadlocked drones climb up to this far above the highest goal, m ..."""
 ESCAPE_BELOW_TOP_M = 0.5
 """... and at least this far below the geofence top, m (1 m and 1 m before: the N = 1000
-lattice swap arrived 38 % in 120 s; with 1.6 m and 0.5 m, 44 %)."""
+lattice swap arrived 38 % in 120 s; with 1.6 m and 0.5 m, 42-46 % in three runs; the
+outcome is chaotic: after the 2.4 s hold of a rejected route plan it was 38.5 %)."""
 ABOVE_CLEAR = 1.0
 """A deadlocked drone climbs only if no drone lies within this many r_min of the point
 1 m above it (below 1 m / r_min, so the drone itself never counts)."""
