@@ -37,7 +37,7 @@ def test_off_lattice_goals_or_slow_plans_stay_reactive():
     plan, why = fit_routes(start, circle, CONFIG.cbf, SMALL)
     assert plan is None and "lattice cells" in why
     plan, why = fit_routes(start, goals, replace(CONFIG.cbf, route_stretch=0.01), SMALL)
-    assert plan is None and why.startswith("plan too slow")
+    assert plan is None and why.startswith("plan too slow") and "not after 3 lattice" in why
     plan, why = fit_routes(start, goals, CONFIG.cbf, SMALL)
     assert plan is not None and plan.complete and why == "routes planned"
 

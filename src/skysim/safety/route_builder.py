@@ -63,9 +63,17 @@ class RouteBuilder:
                                   self.goals, planner, self.params.route_max_steps)
             return
         self.plan.extend(PLAN_STEPS_PER_TICK)
-        if self.plan.complete:
+        if self.plan.complete or self._too_slow_already():
             self.finished = True
             self._judge()
+
+    def _too_slow_already(self) -> bool:
+        """True when the gate must fail whatever the rest of the plan does: the step limit
+        has passed and too few drones are home at it (home_step can only be later)."""
+        assert self.plan is not None
+        limit = self.params.route_stretch * max(self.straight, self.params.route_spacing_m)
+        return (self.plan.planned * self.params.route_spacing_m > limit
+                and self.plan.home_step() > self.plan.planned)
 
     def _judge(self) -> None:
         """The quality gate (see `fit_routes`)."""
@@ -73,9 +81,11 @@ class RouteBuilder:
         spacing = self.params.route_spacing_m
         steps = self.plan.home_step()
         if steps * spacing > self.params.route_stretch * max(self.straight, spacing):
+            when = (f"after {steps} lattice steps" if steps <= self.plan.planned else
+                    f"not after {self.plan.planned} lattice steps")
             self.plan = None
-            self.note = (f"plan too slow: {HOME_SHARE:.0%} home after {steps} lattice "
-                         f"steps, the longest straight flight is {self.straight:.1f} m")
+            self.note = (f"plan too slow: {HOME_SHARE:.0%} home {when}, the longest "
+                         f"straight flight is {self.straight:.1f} m")
         else:
             self.note = "routes planned"
 
