@@ -156,7 +156,7 @@ def handle_experiment(args: argparse.Namespace) -> int:
         from skysim.experiments.planner_latency import handle_latency
 
         return handle_latency(args, llm_config_from_args(Config(), args).validate())
-    sizes = _int_list(args.drones, "--drones")
+    sizes = drone_count_list(args.drones, "--drones")
     report = run_paper_experiment(sizes, Path(args.out), plots=not args.no_plots,
                                   progress=lambda line: print(line, file=sys.stderr))
     if args.json:
@@ -231,13 +231,15 @@ def _swarm(args: argparse.Namespace, config, scenario_drones: int | None
     return positions, n
 
 
-def _int_list(text: str, flag: str) -> list[int]:
-    try:
-        values = [int(part) for part in text.split(",") if part.strip()]
-    except ValueError:
-        raise InvalidInput(f"{flag} must be a comma-separated list of whole numbers") from None
-    if not values:
-        raise InvalidInput(f"{flag} is empty")
-    from skysim.spawn import check_drone_count
+def drone_count_list(text: str, flag: str) -> list[int]:
+    """``--drones 3,10,30`` for the experiment commands: the benchmarks' parser
+    (`skysim.bench.output.drone_counts`), its error raised as `InvalidInput` naming
+    ``flag``."""
+    import argparse
 
-    return [check_drone_count(v) for v in values]
+    from skysim.bench.output import drone_counts
+
+    try:
+        return drone_counts(text)
+    except argparse.ArgumentTypeError as error:
+        raise InvalidInput(f"{flag}: {error}") from None

@@ -55,11 +55,11 @@ def run_latency_experiment(cases: Sequence[str], sizes: Sequence[int], out_dir: 
 def handle_latency(args: argparse.Namespace, config: Config) -> int:
     """The ``experiment latency`` subcommand: --cases, --drones, --out, --repeats."""
     from skysim.cli import print_json
-    from skysim.cli_commands import _int_list
+    from skysim.cli_commands import drone_count_list
 
     cases = [c.strip() for c in (args.cases or ",".join(DEFAULT_CASES)).split(",") if c.strip()]
     out = Path("runs/latency" if args.out == "runs/paper" else args.out)
-    report = run_latency_experiment(cases, _int_list(args.drones, "--drones"), out,
+    report = run_latency_experiment(cases, drone_count_list(args.drones, "--drones"), out,
                                     repeats=max(1, args.repeats), config=config,
                                     plots=not args.no_plots,
                                     progress=lambda line: print(line, file=sys.stderr,
