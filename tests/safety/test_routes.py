@@ -37,7 +37,7 @@ def test_off_lattice_goals_or_slow_plans_stay_reactive():
     plan, why = fit_routes(start, circle, CONFIG.cbf, SMALL)
     assert plan is None and "lattice cells" in why
     plan, why = fit_routes(start, goals, replace(CONFIG.cbf, route_stretch=0.01), SMALL)
-    assert plan is None and why.startswith("plan too slow") and "not after 3 lattice" in why
+    assert plan is None and why.startswith("plan too slow")
     plan, why = fit_routes(start, goals, CONFIG.cbf, SMALL)
     assert plan is not None and plan.complete and why == "routes planned"
 
@@ -154,7 +154,16 @@ def test_the_plan_is_made_in_slices_while_the_swarm_holds_position():
     plan = safety.routes
     assert result.info["routes"] == "routes planned" and plan is not None
     tables = -(-np.unique(plan.goal_cells).size // route_builder.TABLE_GOALS_PER_TICK)
-    steps = -(-plan.planned // route_builder.PLAN_STEPS_PER_TICK)
+    steps = -(-plan.planned // route_builder.plan_steps_per_tick(70))
     assert ticks == tables + 1 + steps - 1  # tables, the planner, its steps; the last slice
     # and the first flight share a tick
     assert ticks > 1
+
+
+def test_planning_stops_as_soon_as_the_gate_cannot_pass(monkeypatch):
+    from skysim.safety import route_builder
+
+    monkeypatch.setattr(route_builder, "PLAN_DRONE_STEPS_PER_TICK", 1)  # a step per slice
+    start, goals = permutation_case(30)
+    plan, why = fit_routes(start, goals, replace(CONFIG.cbf, route_stretch=0.01), SMALL)
+    assert plan is None and "home not after 1 lattice steps" in why

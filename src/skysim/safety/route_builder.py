@@ -3,7 +3,7 @@
 Planning N = 1000 routes at once takes about a second (the distance tables, Dijkstra from
 each goal cell, ~0.4 ms per goal; PIBT, ~8 ms per step), and a control loop that stops
 for a second leaves real drones flying their last commands. `RouteBuilder` does the same
-work in fixed slices (TABLE_GOALS_PER_TICK goal tables, then PLAN_STEPS_PER_TICK PIBT
+work in fixed slices (TABLE_GOALS_PER_TICK goal tables, then `plan_steps_per_tick` PIBT
 steps per tick; counted in work, not wall time, so runs stay reproducible) while the
 swarm holds position, then applies the quality gate of `fit_routes`. (Flying to the start
 cells meanwhile was tried: when the plan is then rejected the reactive filter starts from
@@ -23,8 +23,14 @@ from skysim.safety.routes import HOME_SHARE, SNAP_M, RoutePlan
 
 TABLE_GOALS_PER_TICK = 32
 """Dijkstra runs (one per distinct goal cell) per tick: ~22 ms at the default fence."""
-PLAN_STEPS_PER_TICK = 3
-"""PIBT steps per tick once the tables are done: ~20 ms at N = 1000."""
+PLAN_DRONE_STEPS_PER_TICK = 3000
+"""PIBT work per tick once the tables are done, drone-steps: 3 steps (~20 ms) at
+N = 1000, 1 step at N >= 1500."""
+
+
+def plan_steps_per_tick(n: int) -> int:
+    """PIBT steps per tick for n drones."""
+    return max(1, PLAN_DRONE_STEPS_PER_TICK // max(n, 1))
 
 
 class RouteBuilder:
@@ -62,7 +68,7 @@ class RouteBuilder:
             self.plan = RoutePlan(self.lattice.centres, self.start, self.goal_cells,
                                   self.goals, planner, self.params.route_max_steps)
             return
-        self.plan.extend(PLAN_STEPS_PER_TICK)
+        self.plan.extend(plan_steps_per_tick(self.start.size))
         if self.plan.complete or self._too_slow_already():
             self.finished = True
             self._judge()
