@@ -3,21 +3,21 @@
 When the drones' positions and goals sit on distinct cells of one lattice (the spawn grid
 and its permutations do), `skysim.safety.route_builder` plans paths on it with PIBT
 (`skysim.safety.pibt`, lane-weighted distances from `skysim.safety.lattice`), a slice per
-tick while the drones settle on their start cells, and a `RoutePlan` turns them into
-nominal velocities: each drone flies
-straight at its current waypoint w_i at full speed,
-u_i = min(v_max, |w_i - p_i| / dt) (w_i - p_i) / |w_i - p_i|. The CBF then
+tick while the swarm holds position, and a `RoutePlan` turns them into nominal
+velocities: each drone flies straight at its current waypoint w_i at full speed,
+u_i = min(v_max, |w_i - p_i| / dt) (w_i - p_i) / |w_i - p_i| (`toward`). The CBF then
 certifies every command as before, so the separation guarantee does not depend on the
 plan being followed exactly.
 
 Execution is asynchronous, ordered by the plan (an action-dependency rule in the spirit of
 Hoenig et al., "Persistent and robust execution of MAPF schedules in warehouses", RA-L
-2019): drone i may leave its waypoint at plan step k for the cell c it occupies at step
-k + 1 once it is within ADVANCE_M of the waypoint and the drone that was in c last before
-it (at plan step s) has moved on past s. Waits in the plan cost no time. Drones therefore
-visit every cell in the planned order and never wait for a drone that waits for them
-(plans have no rotations), while a drone ahead never waits for the global step. A drone
-at the end of the plan flies to its exact goal (within SNAP_M of its cell).
+2019): first every drone settles on its start cell; then drone i may leave its waypoint
+at plan step k for the cell c it occupies at step k + 1 once it is within ADVANCE_M of
+the waypoint and the drone that was in c last before it (at plan step s) has moved on
+past s. Waits in the plan cost no time. Drones therefore visit every cell in the planned
+order and never wait for a drone that waits for them (plans have no rotations), while a
+drone ahead never waits for a global step. At the end of its path a drone leaves the
+lattice for its exact goal (`RoutePlan.released`) and flies reactively.
 
 If no drone gets a new waypoint for STALL_S (which a correct plan never causes), the plan
 is abandoned and the reactive filter with its deadlock resolver takes over; the plan is
