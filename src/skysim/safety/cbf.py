@@ -159,6 +159,7 @@ def cbf_velocities(positions: Any, nominal: Any, dt: float, apf: ApfParams,
     u: np.ndarray | None = None
     info: dict[str, Any] = {"solver": solver, "solver_failed": False}
     owner, a, c = split_rows(problem, u0)
+    rows_per_drone = np.bincount(owner, minlength=p.shape[0])
     if solver == "osqp" and problem.i.size:  # without pair rows the box answer is exact
         u, extra = solve_osqp(u0, problem.i, problem.j, problem.normal, -problem.b,
                               problem.lo, problem.hi, apf.v_max)
@@ -168,11 +169,11 @@ def cbf_velocities(positions: Any, nominal: Any, dt: float, apf: ApfParams,
                                        cbf.sweeps)
         info.update(extra, solver="decentralised")
     else:  # drones in no pair row: the exact box answer instead of OSQP's rounding
-        free = np.bincount(owner, minlength=p.shape[0]) == 0
+        free = rows_per_drone == 0
         u[free] = solve_decentralised(u0[free], owner[:0], a[:0], c[:0], problem.lo[free],
                                       problem.hi[free], apf.v_max, 1)[0]
     info.update(pairs=int(problem.i.size), recovering=int((problem.b < 0).sum()),
-                neighbour_rows=np.bincount(owner, minlength=p.shape[0]))
+                neighbour_rows=rows_per_drone)
     slack = np.einsum("pk,pk->p", problem.normal, u[problem.i] - u[problem.j]) + problem.b
     info["active_rows"] = int((slack < 1e-6).sum())
     return u, info
@@ -191,8 +192,8 @@ class CbfFilter:
     def __init__(self, settings: Config | None = None) -> None:
         config = (settings or Config()).validate()
         self.apf, self.cbf, self.fence = config.apf, config.cbf, config.geofence
-        need = min_sensing_radius(self.apf.r_min + self.cbf.margin_m, self.apf.v_max,
-                                  config.sim.dt, self.cbf.gamma)
+        self.r_safe = self.apf.r_min + self.cbf.margin_m
+        need = min_sensing_radius(self.r_safe, self.apf.v_max, config.sim.dt, self.cbf.gamma)
         if self.cbf.sensing_radius_m < need:
             raise ConfigError(f"cbf.sensing_radius_m must be at least {need:.3f} m for "
                               f"gamma {self.cbf.gamma:g} at {config.sim.rate_hz:g} Hz, got "
@@ -203,10 +204,9 @@ class CbfFilter:
             raise BackendUnavailable("cbf.solver = 'osqp' needs osqp: pip install "
                                      "'skysim[safety]'")
         for name in ("route_spacing_m", "route_level_spacing_m"):
-            if getattr(self.cbf, name) < self.apf.r_min + self.cbf.margin_m:
-                raise ConfigError(f"cbf.{name} must be at least r_safe = "
-                                  f"{self.apf.r_min + self.cbf.margin_m:g} m, got "
-                                  f"{getattr(self.cbf, name):g}")
+            if getattr(self.cbf, name) < self.r_safe:
+                raise ConfigError(f"cbf.{name} must be at least r_safe = {self.r_safe:g} m, "
+                                  f"got {getattr(self.cbf, name):g}")
         self.deadlock = DeadlockResolver(self.cbf, self.apf.r_min, config.sim.goal_tolerance_m,
                                          self.fence.z_max)
         self.routes: RoutePlan | None = None
@@ -264,7 +264,7 @@ class CbfFilter:
                 self.route_note = "plan abandoned: no drone advanced for a while"
             return np.zeros(p.shape[0], dtype=bool)
         plan.advance(p, dt)
-        on_route = ~plan.released(self.apf.r_min + self.cbf.margin_m)
+        on_route = ~plan.released(self.r_safe)
         nominal[on_route] = plan.nominal(p, self.apf.v_max, dt)[on_route]
         return on_route
 
