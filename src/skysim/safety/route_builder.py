@@ -73,20 +73,23 @@ class RouteBuilder:
             self.finished = True
             self._judge()
 
+    def _step_limit(self) -> float:
+        """The gate: HOME_SHARE must be home within this many lattice steps."""
+        spacing = self.params.route_spacing_m
+        return self.params.route_stretch * max(self.straight, spacing) / spacing
+
     def _too_slow_already(self) -> bool:
         """True when the gate must fail whatever the rest of the plan does: the step limit
         has passed and too few drones are home at it (home_step can only be later)."""
         assert self.plan is not None
-        limit = self.params.route_stretch * max(self.straight, self.params.route_spacing_m)
-        return (self.plan.planned * self.params.route_spacing_m > limit
+        return (self.plan.planned > self._step_limit()
                 and self.plan.home_step() > self.plan.planned)
 
     def _judge(self) -> None:
         """The quality gate (see `fit_routes`)."""
         assert self.plan is not None
-        spacing = self.params.route_spacing_m
         steps = self.plan.home_step()
-        if steps * spacing > self.params.route_stretch * max(self.straight, spacing):
+        if steps > self._step_limit():
             when = (f"after {steps} lattice steps" if steps <= self.plan.planned else
                     f"not after {self.plan.planned} lattice steps")
             self.plan = None

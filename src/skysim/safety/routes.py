@@ -5,7 +5,7 @@ and its permutations do), `skysim.safety.route_builder` plans paths on it with P
 (`skysim.safety.pibt`, lane-weighted distances from `skysim.safety.lattice`), a slice per
 tick while the swarm holds position, and a `RoutePlan` turns them into nominal
 velocities: each drone flies straight at its current waypoint w_i at full speed,
-u_i = min(v_max, |w_i - p_i| / dt) (w_i - p_i) / |w_i - p_i| (`toward`). The CBF then
+u_i = min(v_max, |w_i - p_i| / dt) (w_i - p_i) / |w_i - p_i|. The CBF then
 certifies every command as before, so the separation guarantee does not depend on the
 plan being followed exactly.
 
@@ -116,11 +116,6 @@ class RoutePlan:
         self._released |= free
         return self._released.copy()
 
-    def plan(self) -> None:
-        """Plan every lattice step (until all drones are home or the step limit)."""
-        while not self.complete:
-            self.extend(1)
-
     def extend(self, steps: int) -> None:
         """Plan up to ``steps`` more lattice steps."""
         for _ in range(steps):
@@ -175,19 +170,13 @@ class RoutePlan:
         return entering, clear
 
     def nominal(self, positions: np.ndarray, v_max: float, dt: float) -> np.ndarray:
-        """(N, 3) m/s straight at the current waypoints (`toward`). The velocity is
-        re-chosen every tick and the CBF certifies it, so a drone whose next step is not
-        clear yet simply stops there. Steering back onto the lattice edge after the CBF
-        pushed a drone sideways was tried and is worse (N = 1000 random permutation:
-        92 % -> 39 % arrived): the push is how a follower gets round a leader turning."""
-        return toward(self.waypoints(), positions, v_max, dt)
-
-
-def toward(waypoints: np.ndarray, positions: np.ndarray, v_max: float, dt: float
-           ) -> np.ndarray:
-    """(N, 3) m/s from positions straight at waypoints (N, 3) m at full speed v_max,
-    landing on a waypoint within the tick dt s when it is closer than v_max dt."""
-    error = waypoints - positions
-    distance = np.linalg.norm(error, axis=1)
-    speed = np.minimum(v_max, distance / dt)
-    return error * (speed / np.maximum(distance, 1e-300))[:, None]
+        """(N, 3) m/s straight at the current waypoints at full speed, landing on a waypoint
+        within the tick when it is closer than v_max dt. The velocity is re-chosen every
+        tick and the CBF certifies it, so a drone whose next step is not clear yet simply
+        stops there. Steering back onto the lattice edge after the CBF pushed a drone
+        sideways was tried and is worse (N = 1000 random permutation: 92 % -> 39 %
+        arrived): the push is how a follower gets round a leader turning."""
+        error = self.waypoints() - positions
+        distance = np.linalg.norm(error, axis=1)
+        speed = np.minimum(v_max, distance / dt)
+        return error * (speed / np.maximum(distance, 1e-300))[:, None]
