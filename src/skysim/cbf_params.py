@@ -12,11 +12,11 @@ from dataclasses import dataclass
 from skysim.errors import ConfigError
 
 CBF_SOLVERS = ("auto", "osqp", "decentralised")
+"""auto: the sparse OSQP QP up to ``osqp_max_drones`` when osqp is installed, else the
+vectorised decentralised form; osqp / decentralised force one."""
 ROUTE_MODES = ("auto", "off")
 """auto: dense swarms whose positions and goals sit on one lattice fly planned lattice
 routes (`skysim.safety.routes`) through the filter; off: always purely reactive."""
-"""auto: the sparse OSQP QP up to ``osqp_max_drones`` when osqp is installed, else the
-vectorised decentralised form; osqp / decentralised force one."""
 
 
 @dataclass(frozen=True)
@@ -66,7 +66,7 @@ class CbfParams:
     route_stretch: float = 1.5
     """Routes are flown only if the plan brings 95 % of the drones home within this many
     times the longest straight flight (in metres of lattice steps); else the filter stays
-    reactive (see `skysim.safety.routes.fit_routes`)."""
+    reactive (see `skysim.safety.route_builder.fit_routes`)."""
 
     def validate(self) -> None:
         for name in ("gamma", "geofence_gamma"):

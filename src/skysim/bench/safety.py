@@ -9,8 +9,8 @@ speed for its stall time), or ``--max-time`` passes. Measured per run:
 - converged_fraction: share of drones within the goal tolerance at the end;
 - convergence_time_s: time until all were (None if never);
 - deadlocks: drones stopped (speed < stall speed) short of their goals at the end;
-- tick_ms_p50 / p99 / max: wall time of ``filter.filter`` alone, ms, in this process (the
-  max includes the one tick in which the cbf filter plans lattice routes);
+- tick_ms_p50 / p99 / max: wall time of ``filter.filter`` alone, ms, in this process (for
+  cbf at N >= 500 they include the ticks that plan lattice routes, ~20 ms slices);
 - traffic (cbf): "routes planned", "reactive" or why routes were not used;
 - intervention_mps: mean over drone-ticks of |u - u_nominal|, with u_nominal the clamped
   APF attraction (what every filter starts from), m/s.
