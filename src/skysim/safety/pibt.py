@@ -10,11 +10,11 @@ drop back to a small random tie-breaker at the goal, so no drone waits forever.
 
 Changes for flying drones (`skysim.safety.routes` flies the plan through the CBF):
 
-- Ties in distance: a pushed drone steps aside rather than on in its pusher's direction,
-  then a free cell beats an occupied one (fewer pushes, less wandering). Without the first
-  rule two drones that must trade places in a column shuttle up and down it forever (the
-  N = 1000 random permutation on six levels: 98.6 % home after 300 steps; with it, all
-  home at step 51).
+- Ties in distance: a pushed drone goes on in its pusher's direction, or steps aside when
+  pushed out of its own goal (without that rule two drones that must trade places in a
+  column shuttle up and down it forever: the N = 1000 random permutation on six levels
+  had 98.6 % home after 300 steps; with it, all home at step 45); then a free cell beats
+  one whose drone leaves straight on, which beats one whose drone turns away.
 - No rotations: a drone may not enter the cell of a drone whose own move is still being
   decided (it is the parent of the chain). Every cycle of drones moving into each other's
   cells needs such a move, so the plan never asks a ring of drones to move at once, which
@@ -77,9 +77,10 @@ class PibtPlanner:
 
     def _candidates(self, drone: int, parent: int) -> list[int]:
         """The cells drone may take, best first: nearest its goal by the distance table;
-        among equals a drone pushed by ``parent`` steps aside rather than on in the
-        parent's direction (pushed straight on, two drones that must trade places shuttle
-        back and forth along the line forever), then free cells before occupied ones."""
+        among equals, a drone pushed by ``parent`` goes on in the parent's direction (a
+        straight follow costs the flight no time), unless it is pushed out of its own goal:
+        then it steps aside (pushed straight on, two drones that must trade places shuttle
+        back and forth along the line forever); then by `_crowding`."""
         here = self._current[drone]
         banned = self._current[parent] if parent >= 0 else -1
         options = [v for v in self._adjacent[here] if v != banned]
