@@ -53,8 +53,12 @@ Solvers (`skysim.safety.cbf_solvers`):
 
 Traffic (`skysim.safety.routes`): from ``cbf.route_min_drones`` drones up, when the
 positions and goals sit on distinct cells of one lattice and a PIBT plan on it is quick
-enough, the nominal of each drone is its next lattice waypoint instead of the attraction;
-the rows above certify those commands exactly as they certify the attraction.
+enough (or the swarm turns about its centre: `skysim.safety.rings`), the nominal of each
+drone is its next lattice waypoint instead of the attraction; the rows above certify those
+commands exactly as they certify the attraction. While a plan flies, the deadlock resolver
+rests for every drone, also those that have left the lattice for their exact goals: its
+yield pushes moved drones settled next to a late one off their goals and onto the cells
+of drones still routing (N = 1000 swap: 97 % home and stalled, against all in 111 s).
 
 Report: ``info`` carries ``intervention_mps`` (N,) = |u_out - u_nominal| per drone, m/s,
 pair and active-row counts, ``neighbour_rows`` (N,) (pair rows per drone), the solver
@@ -233,7 +237,10 @@ class CbfFilter:
         if self.cbf.deadlock:
             info.update(self.deadlock.update(p, g, nominal, u, dt,
                                              crowded=info["neighbour_rows"] > 0))
-            self.deadlock.blocked_s[on_route] = 0.0  # the plan, not the resolver, steers them
+            if self.routes is not None and not self.routes.abandoned:
+                self.deadlock.blocked_s[:] = 0.0  # the plan, not the resolver, steers
+            else:
+                self.deadlock.blocked_s[on_route] = 0.0  # holding while a plan is made
         info["intervention_mps"] = change
         info.update(on_route=int(on_route.sum()), routes=self.route_note)
         return FilterResult(u, change > ACTIVE_EPS_MPS, info)

@@ -26,6 +26,8 @@ Changes for flying drones (`skysim.safety.routes` flies the plan through the CBF
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 MAX_CHAIN = 200
@@ -37,11 +39,14 @@ class PibtPlanner:
 
     start_cells, goal_cells: (N,) int, distinct; neighbours: (V, 6) int, -1 for none;
     distance: (N, V) cost from each cell to each drone's goal (an array, or its rows as
-    lists, which PIBT reads fastest).
+    lists, which PIBT reads fastest, or any rows indexable by cell).
     """
 
+    step_cost = 1.0
+    """Planning work of a step (the unit of `RoutePlan.extend`)."""
+
     def __init__(self, start_cells: np.ndarray, goal_cells: np.ndarray,
-                 neighbours: np.ndarray, distance: np.ndarray | list[list[float]],
+                 neighbours: np.ndarray, distance: np.ndarray | Sequence[Sequence[float]],
                  seed: int = 0) -> None:
         self.n, self.cells = start_cells.size, neighbours.shape[0]
         self.current = np.asarray(start_cells, dtype=np.int64).copy()

@@ -19,6 +19,7 @@ from skysim.cbf_params import CbfParams
 from skysim.config import Geofence
 from skysim.safety.lattice import Lattice, build_lattice, fit_offset, lane_costs, move_graph
 from skysim.safety.pibt import PibtPlanner
+from skysim.safety.rings import RingPlanner, RingTurn, find_turn
 from skysim.safety.routes import HOME_SHARE, SNAP_M, RoutePlan
 
 TABLE_GOALS_PER_TICK = 32
@@ -37,14 +38,15 @@ class RouteBuilder:
     """Builds one `RoutePlan` over several calls of `work`.
 
     start, goal_cells: (N,) int distinct cells; goals: (N, 3) m exact goals; straight: m,
-    the longest straight flight (for the gate).
+    the longest straight flight (for the gate); turn: plan a ring turn
+    (`skysim.safety.rings`) instead of direct PIBT paths.
     """
 
     def __init__(self, lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray,
-                 goals: np.ndarray, params: CbfParams, straight: float, seed: int = 0
-                 ) -> None:
+                 goals: np.ndarray, params: CbfParams, straight: float, seed: int = 0,
+                 turn: RingTurn | None = None) -> None:
         self.lattice, self.start, self.goal_cells, self.goals = lattice, start, goal_cells, goals
-        self.params, self.straight, self.seed = params, straight, seed
+        self.params, self.straight, self.seed, self.turn = params, straight, seed, turn
         self._graph = move_graph(lattice, lane_costs(lattice, params.route_against_cost))
         self._sources, self._which = np.unique(goal_cells, return_inverse=True)
         self._tables: list[list[float]] = []  # a row per distinct goal, as lists for PIBT
@@ -55,6 +57,9 @@ class RouteBuilder:
     def work(self) -> None:
         """One tick's slice of the planning; sets ``finished``, ``plan`` and ``note``."""
         if self.finished:
+            return
+        if self.turn is not None:
+            self._work_turn()
             return
         done = len(self._tables)
         if done < self._sources.size:
@@ -72,6 +77,26 @@ class RouteBuilder:
         if self.plan.complete or self._too_slow_already():
             self.finished = True
             self._judge()
+
+    def _work_turn(self) -> None:
+        """A slice of a ring turn plan: the slot assignment (~60 ms at N = 1000), then
+        steps. A turn is flown if it completes (its premise, a rotation, is the gate)."""
+        if self.plan is None:
+            planner = RingPlanner(self.lattice, self.start, self.goal_cells, self.turn,
+                                  self.seed)
+            self.plan = RoutePlan(self.lattice.centres, self.start, self.goal_cells,
+                                  self.goals, planner, self.params.route_max_steps)
+            return
+        self.plan.extend(plan_steps_per_tick(self.start.size))
+        if self.plan.complete:
+            self.finished = True
+            turns = self.turn.quarters * 90 if self.turn.quarters < 3 else -90
+            if self.plan.planner.done:
+                self.note = (f"routes planned: ring turn of {turns} deg, "
+                             f"{self.plan.planned} lattice steps")
+            else:
+                self.plan = None
+                self.note = f"ring turn not complete after {self.params.route_max_steps} steps"
 
     def _step_limit(self) -> float:
         """The gate: HOME_SHARE must be home within this many lattice steps."""
@@ -116,7 +141,8 @@ def start_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
     if sideways > SNAP_M or not distinct or (start < 0).any() or (goal_cells < 0).any():
         return None, "positions or goals not on distinct lattice cells"
     straight = float(np.linalg.norm(goals - positions, axis=1).max(initial=0.0))
-    builder = RouteBuilder(lattice, start, goal_cells, goals, params, straight, seed)
+    builder = RouteBuilder(lattice, start, goal_cells, goals, params, straight, seed,
+                           find_turn(lattice, start, goal_cells))
     return builder, builder.note
 
 

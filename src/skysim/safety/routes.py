@@ -27,10 +27,15 @@ drones not yet home then finish reactively.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from scipy.spatial import cKDTree
 
 from skysim.safety.pibt import PibtPlanner
+
+if TYPE_CHECKING:
+    from skysim.safety.rings import RingPlanner
 
 ADVANCE_M = 0.05
 """A drone this close to its waypoint may head on to the next one, m (small: drones keep
@@ -50,7 +55,7 @@ class RoutePlan:
     `skysim.safety.route_builder` (`start_routes`, `fit_routes`)."""
 
     def __init__(self, centres: np.ndarray, start: np.ndarray, goal_cells: np.ndarray,
-                 goals: np.ndarray, planner: PibtPlanner, max_steps: int) -> None:
+                 goals: np.ndarray, planner: PibtPlanner | RingPlanner, max_steps: int) -> None:
         n = start.size
         self.centres, self.goal_cells, self.goals = centres, goal_cells, goals
         self.planner, self.max_steps = planner, max_steps
@@ -116,11 +121,11 @@ class RoutePlan:
         self._released |= free
         return self._released.copy()
 
-    def extend(self, steps: int) -> None:
-        """Plan up to ``steps`` more lattice steps."""
-        for _ in range(steps):
-            if self.complete:
-                return
+    def extend(self, work: float) -> None:
+        """Plan more lattice steps, as many as ``work`` allows (a step costs the
+        planner's ``step_cost``: 1 for a PIBT step)."""
+        while work > 0 and not self.complete:
+            work -= self.planner.step_cost
             t = self.planned + 1
             now = self.planner.step()
             movers = np.flatnonzero(now != self.cells[t - 1])

@@ -1,0 +1,228 @@
+"""Ring turns: the lattice plan for a dense swarm that turns about its centre (swaps).
+
+"Swap with the drone opposite" and quarter turns of a formation send every drone across
+the middle of the swarm. On the routing lattice (`skysim.safety.lattice`) that is the
+worst case for PIBT: every path crosses the centre, the N = 1000 swap plans 66 steps and
+then crawls (~3.7 s per step, everyone waiting on the crossing traffic). But a quarter
+turn about the lattice's centre column maps every *ring* of columns (those at Chebyshev
+distance k from the centre: 8k columns, k = 1 ... K) onto itself, shifted 2k columns
+along it. So the swarm can turn ring by ring like conveyor belts: every drone of ring k
+steps one column along its ring per plan step, 2kq steps for q quarter turns, all in the
+same sense (counter-clockwise seen from above; three quarters turn one quarter clockwise).
+
+Belts need gaps. Two drones in neighbouring columns of one ring and level would come
+within 0.71 spacings of each other round a corner, and a full belt would be a rotation,
+which the executor (`skysim.safety.routes`) never starts. Drones therefore turn on
+*slots*: cells whose level index has the parity of the column's checkerboard colour,
+(a + b + c) even. Neighbouring columns of a ring have opposite colours, so on every level
+a belt has a free cell between any two drones, which stay >= sqrt(2) spacings apart at
+corners; drones on other rings are >= 1 spacing away, on other levels >= 1 level spacing.
+Half the cells are slots (the N = 1000 spawn needs 1000 of 1323 on the default lattice).
+
+The plan (`RingPlanner`, three phases of synchronous lattice steps):
+
+- gather: PIBT from the start cells to the slots;
+- turn: every ring turns, as above (cheap: no search);
+- settle: PIBT from the turned slots to the goal cells.
+
+Which drone rides which slot (`turn_slots`): the Hungarian method on the cost
+alpha |s - p|^2 + (1 - alpha) |s - R^-1 g|^2 (m^2: p start, g goal, R the turn, s the
+slot's centre), alpha = k / K the slot's ring. A slot at R^-1 g needs no settling, one at
+p no gathering; drones on the outer rings turn longest and their belt starts only when
+all its drones have gathered, so they should not gather much, while drones on the inner
+rings finish turning early and should not settle much (the settling traffic waits for the
+outer rings). On the N = 1000 swap, weighting all on one side: all home after 114 s
+(gather only) or 112 s (settle only) if flown as planned; split by alpha: 106 s.
+
+PIBT's distance is the lattice distance, which on a box lattice without obstacles is the
+L1 distance of cell coordinates (`ManhattanRow`, computed when asked: no tables to build).
+
+A turn is used (`find_turn`) when the lattice is square with a centre column and the best
+quarter turn leaves the drones at most RESIDUAL_SHARE of their straight displacement (mean
+X-Y lattice distance) to gather and settle. Measured (kinematic backend, N = 1000 spawn,
+antipodal swap, `skysim bench safety --drones 1000 --filter cbf --scenario swap-opposite`):
+see docs/safety-benchmark.md.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.optimize import linear_sum_assignment
+
+from skysim.safety.lattice import Lattice
+from skysim.safety.pibt import PibtPlanner
+
+RESIDUAL_SHARE = 0.25
+"""A turn is used when gathering and settling leave at most this share of the straight
+moves (mean X-Y lattice distance): the N = 1000 swap leaves 0.12."""
+TURN_STEP_COST = 0.02
+"""Planning work of a turn step relative to a PIBT step (for the per-tick budget)."""
+
+
+@dataclass(frozen=True)
+class RingTurn:
+    """quarters: 1, 2 or 3 counter-clockwise quarter turns; centre: (2,) int the centre
+    column (a, b); residual: mean X-Y lattice distance left to gather and settle, over the
+    straight one (the mean start-to-goal X-Y lattice distance), dimensionless."""
+
+    quarters: int
+    centre: np.ndarray
+    residual: float
+
+
+class ManhattanRow:
+    """Lattice distance from each cell to one goal cell, cells (0 ... V-1) as indices:
+    the L1 distance of cell coordinates (exact on a box lattice without obstacles)."""
+
+    def __init__(self, axes: tuple[list[int], list[int], list[int]], goal: tuple[int, int, int]
+                 ) -> None:
+        self._a, self._b, self._c = axes
+        self._goal = goal
+
+    def __getitem__(self, cell: int) -> int:
+        ga, gb, gc = self._goal
+        return abs(self._a[cell] - ga) + abs(self._b[cell] - gb) + abs(self._c[cell] - gc)
+
+
+def manhattan_rows(lattice: Lattice, goal_cells: np.ndarray) -> list[ManhattanRow]:
+    """One `ManhattanRow` per drone, for PIBT's distance argument."""
+    axes = tuple(lattice.grid[:, k].tolist() for k in range(3))
+    return [ManhattanRow(axes, tuple(cell)) for cell in lattice.grid[goal_cells].tolist()]
+
+
+def turned(columns: np.ndarray, centre: np.ndarray, quarters: int) -> np.ndarray:
+    """(N, 2) int columns (a, b) turned counter-clockwise by quarters x 90 deg about
+    centre (2,) int (negative quarters turn clockwise)."""
+    x, y = (columns - centre).T
+    for _ in range(quarters % 4):
+        x, y = -y, x
+    return np.column_stack([x, y]) + centre
+
+
+def ring_of(columns: np.ndarray, centre: np.ndarray) -> np.ndarray:
+    """(N,) int Chebyshev ring of each column (N, 2) about centre (2,)."""
+    return np.abs(columns - centre).max(axis=1)
+
+
+def along_ring(columns: np.ndarray, centre: np.ndarray, clockwise: bool) -> np.ndarray:
+    """(N, 2) int: each column one step along its ring (counter-clockwise unless
+    clockwise; the centre column stays)."""
+    x, y = (columns - centre).T
+    if clockwise:  # mirroring in X reverses the sense: step there and mirror back
+        y = -y
+    k = np.maximum(np.abs(x), np.abs(y))
+    right, top = (x == k) & (y < k), (y == k) & (x > -k)
+    left, bottom = (x == -k) & (y > -k), (y == -k) & (x < k)
+    dy = np.where(right, 1, np.where(left & ~top, -1, 0)) * (k > 0)
+    dx = np.where(top & ~right, -1, np.where(bottom & ~left, 1, 0)) * (k > 0)
+    x, y = x + dx, y + dy
+    if clockwise:
+        y = -y
+    return np.column_stack([x, y]) + centre
+
+
+def find_turn(lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray) -> RingTurn | None:
+    """The quarter turn that best explains start -> goal cells (N,) int, or None: the
+    lattice is not square with a centre column, it has too few slots, or the best turn
+    leaves more than RESIDUAL_SHARE of the straight moves."""
+    nx, ny, _ = lattice.index.shape
+    if nx != ny or nx % 2 == 0 or start.size > _slots(lattice).size:
+        return None
+    centre = np.array([nx // 2, ny // 2])
+    begin, end = lattice.grid[start][:, :2], lattice.grid[goal_cells][:, :2]
+    straight = np.abs(end - begin).sum(axis=1).mean()
+    if straight == 0:
+        return None
+    left = [np.abs(turned(end, centre, -q) - begin).sum(axis=1).mean() for q in (1, 2, 3)]
+    best = int(np.argmin(left))
+    residual = float(left[best] / straight)
+    return RingTurn(best + 1, centre, residual) if residual <= RESIDUAL_SHARE else None
+
+
+def _slots(lattice: Lattice) -> np.ndarray:
+    """(S,) int the slot cells, (a + b + c) even."""
+    return np.flatnonzero(lattice.grid.sum(axis=1) % 2 == 0)
+
+
+def turn_slots(lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray, turn: RingTurn
+               ) -> np.ndarray:
+    """(N,) int distinct slot cells, one per drone, by the assignment in the module text."""
+    slots = _slots(lattice)
+    goal_grid = lattice.grid[goal_cells]
+    before = turned(goal_grid[:, :2], turn.centre, -turn.quarters)  # R^-1 g, columns
+    unturned = lattice.centres[lattice.index[before[:, 0], before[:, 1], goal_grid[:, 2]]]
+    ring = ring_of(lattice.grid[slots, :2], turn.centre)
+    alpha = ring / max(int(ring.max()), 1)
+    s = lattice.centres[slots]
+    cost = (alpha * _squared(lattice.centres[start], s)
+            + (1.0 - alpha) * _squared(unturned, s))
+    drones, chosen = linear_sum_assignment(cost)
+    return slots[chosen[np.argsort(drones)]]
+
+
+def _squared(points: np.ndarray, slots: np.ndarray) -> np.ndarray:
+    """(N, S) squared distances, m^2, from points (N, 3) to slot centres (S, 3)."""
+    return ((points[:, None, :] - slots[None, :, :]) ** 2).sum(axis=2)
+
+
+class RingPlanner:
+    """Gather, turn, settle (module text), one synchronous lattice step per `step`, with
+    the interface of `PibtPlanner` (``done``, ``step``, ``step_cost``).
+
+    start, goal_cells: (N,) int distinct cells of lattice; turn: from `find_turn`.
+    """
+
+    def __init__(self, lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray,
+                 turn: RingTurn, seed: int = 0) -> None:
+        self.lattice, self.goals, self.turn, self.seed = lattice, goal_cells, turn, seed
+        self.current = np.asarray(start, dtype=np.int64).copy()
+        self.slots = turn_slots(lattice, self.current, goal_cells, turn)
+        self.phase = "gather"
+        self._pibt = PibtPlanner(self.current, self.slots, lattice.neighbours,
+                                 manhattan_rows(lattice, self.slots), seed)
+        ring = ring_of(lattice.grid[self.slots, :2], turn.centre)
+        self._clockwise = turn.quarters == 3
+        self._turn_steps = ring * (2 if self._clockwise else 2 * turn.quarters)
+        self._turned = 0
+        self.phase_steps = {"gather": 0, "turn": 0, "settle": 0}
+
+    @property
+    def done(self) -> bool:
+        """True once every drone is at its goal cell."""
+        return bool((self.current == self.goals).all())
+
+    @property
+    def step_cost(self) -> float:
+        """Planning work of the next step, in PIBT steps."""
+        return TURN_STEP_COST if self._phase() == "turn" else 1.0
+
+    def step(self) -> np.ndarray:
+        """Advance the plan one step; returns the new cells (N,) int."""
+        self.phase = self._phase()
+        if self.phase == "turn":
+            self.current = self._turn_step()
+            if self._turned >= self._turn_steps.max(initial=0):
+                self._pibt = PibtPlanner(self.current, self.goals, self.lattice.neighbours,
+                                         manhattan_rows(self.lattice, self.goals), self.seed)
+        else:
+            self.current = self._pibt.step()
+        self.phase_steps[self.phase] += 1
+        return self.current.copy()
+
+    def _phase(self) -> str:
+        if self.phase == "gather" and self._pibt.done:
+            return "turn"
+        if self.phase == "turn" and self._turned >= self._turn_steps.max(initial=0):
+            return "settle"
+        return self.phase
+
+    def _turn_step(self) -> np.ndarray:
+        """Every drone whose ring has not turned far enough steps one column along it."""
+        grid = self.lattice.grid[self.current]
+        moving = self._turned < self._turn_steps
+        ahead = along_ring(grid[moving, :2], self.turn.centre, self._clockwise)
+        grid[moving, :2] = ahead
+        self._turned += 1
+        return self.lattice.index[grid[:, 0], grid[:, 1], grid[:, 2]]
