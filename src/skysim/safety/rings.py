@@ -149,36 +149,52 @@ def _slots(lattice: Lattice) -> np.ndarray:
 def turn_slots(lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray, turn: RingTurn
                ) -> np.ndarray:
     """(N,) int distinct slot cells, one per drone, by the assignment in the module text."""
+    return assign_slots(*slot_costs(lattice, start, goal_cells, turn))
+
+
+def slot_costs(lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray, turn: RingTurn
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """(slots (S,) int, cost (N, S) m^2) of the assignment in the module text (~25 ms
+    at N = 1000)."""
     slots = _slots(lattice)
     goal_grid = lattice.grid[goal_cells]
     before = turned(goal_grid[:, :2], turn.centre, -turn.quarters)  # R^-1 g, columns
     unturned = lattice.centres[lattice.index[before[:, 0], before[:, 1], goal_grid[:, 2]]]
     ring = ring_of(lattice.grid[slots, :2], turn.centre)
     alpha = ring / max(int(ring.max()), 1)
-    s = lattice.centres[slots]
-    cost = (alpha * _squared(lattice.centres[start], s)
-            + (1.0 - alpha) * _squared(unturned, s))
+    cost = (alpha * _squared(lattice.centres[start], lattice.centres[slots])
+            + (1.0 - alpha) * _squared(unturned, lattice.centres[slots]))
+    return slots, cost
+
+
+def assign_slots(slots: np.ndarray, cost: np.ndarray) -> np.ndarray:
+    """(N,) int the slot of each drone minimising the total cost (N, S) (Hungarian
+    method, ~55 ms at N = 1000)."""
     drones, chosen = linear_sum_assignment(cost)
     return slots[chosen[np.argsort(drones)]]
 
 
 def _squared(points: np.ndarray, slots: np.ndarray) -> np.ndarray:
-    """(N, S) squared distances, m^2, from points (N, 3) to slot centres (S, 3)."""
-    return ((points[:, None, :] - slots[None, :, :]) ** 2).sum(axis=2)
+    """(N, S) squared distances, m^2, from points (N, 3) to slot centres (S, 3), as
+    |p|^2 + |s|^2 - 2 p.s (one matrix product: ~5 ms at N = 1000, not ~50)."""
+    return ((points**2).sum(axis=1)[:, None] + (slots**2).sum(axis=1)[None, :]
+            - 2.0 * points @ slots.T)
 
 
 class RingPlanner:
     """Gather, turn, settle (module text), one synchronous lattice step per `step`, with
     the interface of `PibtPlanner` (``done``, ``step``, ``step_cost``).
 
-    start, goal_cells: (N,) int distinct cells of lattice; turn: from `find_turn`.
+    start, goal_cells: (N,) int distinct cells of lattice; turn: from `find_turn`; slots:
+    (N,) int from `turn_slots` (computed here when not given).
     """
 
     def __init__(self, lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray,
-                 turn: RingTurn, seed: int = 0) -> None:
+                 turn: RingTurn, slots: np.ndarray | None = None, seed: int = 0) -> None:
         self.lattice, self.goals, self.turn, self.seed = lattice, goal_cells, turn, seed
         self.current = np.asarray(start, dtype=np.int64).copy()
-        self.slots = turn_slots(lattice, self.current, goal_cells, turn)
+        self.slots = turn_slots(lattice, self.current, goal_cells, turn) if slots is None \
+            else np.asarray(slots, dtype=np.int64)
         self.phase = "gather"
         self._pibt = PibtPlanner(self.current, self.slots, lattice.neighbours,
                                  manhattan_rows(lattice, self.slots), seed)

@@ -19,7 +19,7 @@ from skysim.cbf_params import CbfParams
 from skysim.config import Geofence
 from skysim.safety.lattice import Lattice, build_lattice, fit_offset, lane_costs, move_graph
 from skysim.safety.pibt import PibtPlanner
-from skysim.safety.rings import RingPlanner, RingTurn, find_turn
+from skysim.safety.rings import RingPlanner, RingTurn, assign_slots, find_turn, slot_costs
 from skysim.safety.routes import HOME_SHARE, SNAP_M, RoutePlan
 
 TABLE_GOALS_PER_TICK = 32
@@ -50,6 +50,7 @@ class RouteBuilder:
         self._graph = move_graph(lattice, lane_costs(lattice, params.route_against_cost))
         self._sources, self._which = np.unique(goal_cells, return_inverse=True)
         self._tables: list[list[float]] = []  # a row per distinct goal, as lists for PIBT
+        self._slot_costs: tuple[np.ndarray, np.ndarray] | None = None  # for a ring turn
         self.plan: RoutePlan | None = None
         self.finished = False
         self.note = "planning routes"
@@ -79,11 +80,16 @@ class RouteBuilder:
             self._judge()
 
     def _work_turn(self) -> None:
-        """A slice of a ring turn plan: the slot assignment (~60 ms at N = 1000), then
-        steps. A turn is flown if it completes (its premise, a rotation, is the gate)."""
+        """A slice of a ring turn plan: the slot costs, the slot assignment, then steps
+        (N = 1000: 25 ms, 55 ms, 20 ms slices). A turn is flown if it completes (its
+        premise, a rotation, is the gate)."""
+        assert self.turn is not None
+        if self._slot_costs is None:
+            self._slot_costs = slot_costs(self.lattice, self.start, self.goal_cells, self.turn)
+            return
         if self.plan is None:
             planner = RingPlanner(self.lattice, self.start, self.goal_cells, self.turn,
-                                  self.seed)
+                                  assign_slots(*self._slot_costs), self.seed)
             self.plan = RoutePlan(self.lattice.centres, self.start, self.goal_cells,
                                   self.goals, planner, self.params.route_max_steps)
             return
