@@ -1,0 +1,151 @@
+"""Ring turns: ring geometry, when a turn is used, the plan's safety, and a routed swap."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+from scipy.spatial.distance import pdist
+
+from skysim.backends.kinematic import KinematicBackend
+from skysim.config import Config, Geofence
+from skysim.formations.transforms import opposite_permutation
+from skysim.safety.cbf import CbfFilter
+from skysim.safety.lattice import build_lattice, fit_offset
+from skysim.safety.rings import (RingPlanner, along_ring, find_turn, manhattan_rows, ring_of,
+                                 turn_slots, turned)
+from skysim.safety.route_builder import fit_routes
+from skysim.safety.routes import RoutePlan
+
+FENCE = Geofence(x_min=-4.0, x_max=4.0, y_min=-4.0, y_max=4.0, z_min=0.2, z_max=5.0,
+                 min_safe_altitude_m=0.5)
+"""9 x 9 columns, six levels of 0.85 m: 486 cells, 243 slots."""
+CONFIG = Config(geofence=FENCE)
+CONFIG = replace(CONFIG, cbf=replace(CONFIG.cbf, route_min_drones=100))
+CENTRE = np.array([4, 4])
+
+
+def two_layers(seed: int = 0) -> np.ndarray:
+    """162 drones: two jittered 9 x 9 layers 1 m apart (as the spawn grid stacks them)."""
+    x, y, z = np.meshgrid(np.arange(-4.0, 5.0), np.arange(-4.0, 5.0), [1.0, 2.0],
+                          indexing="ij")
+    points = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    return points + np.random.default_rng(seed).uniform(-0.05, 0.05, points.shape)
+
+
+def cells(points: np.ndarray):
+    lattice = build_lattice(FENCE, 1.0, 0.85, fit_offset(points, 1.0))
+    return lattice, lattice.cells_of(points)[0]
+
+
+def test_a_column_goes_once_round_its_ring_in_8k_steps_either_way():
+    for k in (1, 2, 4):
+        column = CENTRE + (k, -1)
+        for clockwise in (False, True):
+            visited, here = [], column[None, :]
+            for _ in range(8 * k):
+                here = along_ring(here, CENTRE, clockwise)
+                visited.append(tuple(here[0]))
+                assert ring_of(here, CENTRE)[0] == k
+            assert visited[-1] == tuple(column) and len(set(visited)) == 8 * k
+    back = along_ring(along_ring(CENTRE + np.array([[3, 3], [-2, 1]]), CENTRE, False),
+                      CENTRE, True)
+    assert (back == CENTRE + np.array([[3, 3], [-2, 1]])).all()
+    assert (along_ring(CENTRE[None, :], CENTRE, False) == CENTRE).all()
+
+
+@pytest.mark.parametrize("quarters", [1, 2, 3])
+def test_stepping_2kq_columns_along_the_ring_is_q_quarter_turns(quarters):
+    columns = np.indices((9, 9)).reshape(2, -1).T
+    ring = ring_of(columns, CENTRE)
+    here = columns.copy()
+    for step in range(2 * quarters * ring.max()):
+        moving = step < 2 * quarters * ring
+        here[moving] = along_ring(here[moving], CENTRE, False)
+    assert (here == turned(columns, CENTRE, quarters)).all()
+    assert (turned(turned(columns, CENTRE, quarters), CENTRE, -quarters) == columns).all()
+
+
+def test_a_swap_is_a_half_turn_and_a_shuffle_is_no_turn():
+    start = two_layers()
+    lattice, begin = cells(start)
+    swap = lattice.cells_of(start[opposite_permutation(start)])[0]
+    turn = find_turn(lattice, begin, swap)
+    assert turn is not None and turn.quarters == 2 and turn.residual <= 0.25
+    quarter = lattice.index[(*turned(lattice.grid[begin, :2], CENTRE, 1).T,
+                             lattice.grid[begin, 2])]
+    assert find_turn(lattice, begin, quarter).quarters == 1
+    shuffle = begin[np.random.default_rng(1).permutation(begin.size)]
+    assert find_turn(lattice, begin, shuffle) is None
+    assert find_turn(lattice, begin, begin) is None
+
+
+def test_no_turn_on_a_lattice_without_a_centre_column():
+    fence = replace(FENCE, x_max=3.5, y_max=3.5)  # 8 x 8 columns
+    lattice = build_lattice(fence, 1.0, 0.85, np.zeros(2))
+    start = np.arange(60)
+    assert find_turn(lattice, start, start[::-1].copy()) is None
+
+
+def test_slots_are_distinct_cells_of_even_parity():
+    start = two_layers()
+    lattice, begin = cells(start)
+    goals = lattice.cells_of(start[opposite_permutation(start)])[0]
+    slots = turn_slots(lattice, begin, goals, find_turn(lattice, begin, goals))
+    assert np.unique(slots).size == begin.size
+    assert (lattice.grid[slots].sum(axis=1) % 2 == 0).all()
+
+
+def test_the_lattice_distance_is_the_l1_distance_of_cells():
+    lattice, _ = cells(two_layers())
+    row = manhattan_rows(lattice, np.array([0, 100]))[1]
+    target = lattice.grid[100]
+    for cell in (0, 100, 250, lattice.size - 1):
+        assert row[cell] == np.abs(lattice.grid[cell] - target).sum()
+
+
+def test_the_plan_moves_to_neighbours_and_turning_keeps_everyone_a_level_apart():
+    start = two_layers(seed=3)
+    lattice, begin = cells(start)
+    goals = lattice.cells_of(start[opposite_permutation(start)])[0]
+    planner = RingPlanner(lattice, begin, goals, find_turn(lattice, begin, goals))
+    previous, closest = begin, np.inf
+    for _ in range(200):
+        if planner.done:
+            break
+        phase = planner._phase()
+        now = planner.step()
+        assert np.unique(now).size == now.size
+        moved = now != previous
+        assert all(c in lattice.neighbours[p] for p, c in zip(previous[moved], now[moved]))
+        swapped = set(zip(previous[moved], now[moved])) & set(zip(now[moved], previous[moved]))
+        assert not swapped
+        if phase == "turn":  # drones all move at once: check between the cells too
+            for s in np.linspace(0.0, 1.0, 9):
+                between = (1 - s) * lattice.centres[previous] + s * lattice.centres[now]
+                closest = min(closest, pdist(between).min())
+        previous = now
+    assert planner.done
+    assert min(planner.phase_steps.values()) > 0
+    assert closest >= 0.85 - 1e-9
+
+
+def test_a_dense_swap_flies_a_ring_turn_safely_and_everyone_arrives():
+    start = two_layers(seed=5)
+    goals = start[opposite_permutation(start)]
+    plan, why = fit_routes(start, goals, CONFIG.cbf, FENCE)
+    assert isinstance(plan, RoutePlan) and "ring turn of 180 deg" in why
+    safety, backend = CbfFilter(CONFIG), KinematicBackend(velocity_lag_s=0.0)
+    state, dt = backend.reset(start), CONFIG.sim.dt
+    closest, notes = np.inf, set()
+    for _ in range(int(120 / dt)):
+        result = safety.filter(state, goals, dt)
+        notes.add(result.info["routes"])
+        state = backend.step(result.velocities, dt)
+        closest = min(closest, pdist(state.positions).min())
+        if np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m:
+            break
+    assert any("ring turn" in note for note in notes)
+    assert closest >= CONFIG.apf.r_min + CONFIG.cbf.margin_m - 1e-6
+    assert np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m
