@@ -6,15 +6,22 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from flying import fly_home
 from scipy.spatial.distance import pdist
 
-from skysim.backends.kinematic import KinematicBackend
 from skysim.config import Config, Geofence
 from skysim.formations.transforms import opposite_permutation
 from skysim.safety.cbf import CbfFilter
 from skysim.safety.lattice import build_lattice, fit_offset
-from skysim.safety.rings import (RingPlanner, along_ring, find_turn, manhattan_rows, ring_of,
-                                 turn_slots, turned)
+from skysim.safety.rings import (
+    RingPlanner,
+    along_ring,
+    find_turn,
+    manhattan_rows,
+    ring_of,
+    turn_slots,
+    turned,
+)
 from skysim.safety.route_builder import fit_routes
 from skysim.safety.routes import RoutePlan
 
@@ -118,9 +125,9 @@ def test_the_plan_moves_to_neighbours_and_turning_keeps_everyone_a_level_apart()
         now = planner.step()
         assert np.unique(now).size == now.size
         moved = now != previous
-        assert all(c in lattice.neighbours[p] for p, c in zip(previous[moved], now[moved]))
-        swapped = set(zip(previous[moved], now[moved])) & set(zip(now[moved], previous[moved]))
-        assert not swapped
+        moves = set(zip(previous[moved].tolist(), now[moved].tolist(), strict=True))
+        assert all(cell in lattice.neighbours[origin] for origin, cell in moves)
+        assert not moves & {(cell, origin) for origin, cell in moves}  # no swaps
         if phase == "turn":  # drones all move at once: check between the cells too
             for s in np.linspace(0.0, 1.0, 9):
                 between = (1 - s) * lattice.centres[previous] + s * lattice.centres[now]
@@ -136,16 +143,7 @@ def test_a_dense_swap_flies_a_ring_turn_safely_and_everyone_arrives():
     goals = start[opposite_permutation(start)]
     plan, why = fit_routes(start, goals, CONFIG.cbf, FENCE)
     assert isinstance(plan, RoutePlan) and "ring turn of 180 deg" in why
-    safety, backend = CbfFilter(CONFIG), KinematicBackend(velocity_lag_s=0.0)
-    state, dt = backend.reset(start), CONFIG.sim.dt
-    closest, notes = np.inf, set()
-    for _ in range(int(120 / dt)):
-        result = safety.filter(state, goals, dt)
-        notes.add(result.info["routes"])
-        state = backend.step(result.velocities, dt)
-        closest = min(closest, pdist(state.positions).min())
-        if np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m:
-            break
+    state, closest, notes = fly_home(CbfFilter(CONFIG), start, goals, CONFIG)
     assert any("ring turn" in note for note in notes)
     assert closest >= CONFIG.apf.r_min + CONFIG.cbf.margin_m - 1e-6
     assert np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m

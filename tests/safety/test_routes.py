@@ -6,7 +6,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from scipy.spatial.distance import pdist
+from flying import fly_home
 
 from skysim.backends.kinematic import KinematicBackend
 from skysim.config import Config, Geofence
@@ -72,18 +72,10 @@ def test_ideal_execution_visits_every_cell_in_the_planned_order():
 
 def test_a_dense_permutation_flies_its_routes_safely_and_everyone_arrives():
     start, goals = permutation_case(70, seed=1)
-    safety, backend = CbfFilter(CONFIG), KinematicBackend(velocity_lag_s=0.0)
-    state, dt = backend.reset(start), CONFIG.sim.dt
-    closest, notes = np.inf, set()
-    for _ in range(int(120 / dt)):
-        result = safety.filter(state, goals, dt)
-        notes.add(result.info["routes"])
-        state = backend.step(result.velocities, dt)
-        closest = min(closest, pdist(state.positions).min())
-        if np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m:
-            break
+    safety = CbfFilter(CONFIG)
+    state, closest, notes = fly_home(safety, start, goals, CONFIG)
     assert notes == {"planning routes", "routes planned"}
-    assert result.info["routes"] == "routes planned"
+    assert safety.route_note == "routes planned"
     assert closest >= CONFIG.apf.r_min + CONFIG.cbf.margin_m - 1e-6
     assert np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m
 

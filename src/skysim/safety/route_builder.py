@@ -160,10 +160,12 @@ def fit_routes(positions: np.ndarray, goals: np.ndarray, params: CbfParams,
     the plan is slow: HOME_SHARE of the drones home only after more lattice steps (of
     ``route_spacing_m``) than ``route_stretch`` times the longest straight flight, m. A
     slow plan means either heavy crossing traffic the lattice cannot organise (the
-    N = 1000 antipodal swap, every path through the centre: 66 steps for 28 m, routed 0 %
-    arrive in 120 s, reactive 44 %) or an easy reconfiguration the reactive filter flies
-    straight (the N = 1000 formation change: 12 steps for 6.7 m, routed 51 s, reactive
-    15 s); the N = 1000 random permutation plans 38 steps for 27 m.
+    N = 1000 antipodal swap, every path through the centre, took 66 PIBT steps for 28 m
+    and 0 % arrived in 120 s routed, 44 % reactive: it is now planned as a ring turn,
+    `skysim.safety.rings`, and all arrive in 111 s) or an easy reconfiguration the
+    reactive filter flies straight (the N = 1000 formation change: 12 steps for 6.7 m,
+    routed 51 s, reactive 15 s); the N = 1000 random permutation plans 38 steps for 27 m.
+    A ring turn (`find_turn`) is planned instead of PIBT paths whenever it applies.
     """
     builder, why = start_routes(positions, goals, params, fence, seed)
     if builder is None:
