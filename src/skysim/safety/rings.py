@@ -56,7 +56,7 @@ from skysim.safety.pibt import PibtPlanner
 
 RESIDUAL_SHARE = 0.25
 """A turn is used when gathering and settling leave at most this share of the straight
-moves (mean X-Y lattice distance): the N = 1000 swap leaves 0.12."""
+moves (mean X-Y lattice distance): the N = 1000 swap leaves 0.09."""
 TURN_STEP_COST = 0.02
 """Planning work of a turn step relative to a PIBT step (for the per-tick budget)."""
 
