@@ -165,3 +165,24 @@ def test_simulated_time_runs_faster_than_the_wall_clock():
     session.hold(5.0)
     assert time.perf_counter() - began < 1.0
     assert session.time_s == pytest.approx(5.0)
+
+
+def test_the_traffic_mode_of_a_dense_swarm_is_logged_and_shown():
+    from dataclasses import replace
+
+    from skysim.config import Geofence
+
+    fence = Geofence(x_min=-4.0, x_max=4.0, y_min=-4.0, y_max=4.0, z_min=0.2, z_max=5.0)
+    config = Config(geofence=fence, filter="cbf")
+    config = replace(config, cbf=replace(config.cbf, route_min_drones=50))
+    shown: list[str] = []
+    session = Session(config, 81, heartbeat=shown.append)  # one 9 x 9 layer: a lattice
+    outcome = session.command(SWAP, max_time_s=120)
+    assert outcome.outcome == "converged", outcome.reason
+    traffic = [e.message for e in session.recorder.recording().events if e.kind == "traffic"]
+    assert traffic[0] == "planning routes"
+    assert traffic[-1].startswith("routes planned: ring turn of 180 deg")
+    assert f"  traffic: {traffic[-1]}" in shown
+    quiet = Session(Config(filter="cbf"), 10)
+    quiet.command(CIRCLE)
+    assert not [e for e in quiet.recorder.recording().events if e.kind == "traffic"]

@@ -92,6 +92,7 @@ class Session:
         self.ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min)
         self.outcomes: list[CommandOutcome] = []
         self._events: list[Event] = []
+        self._traffic: str | None = None
         self._next_deadline = time.perf_counter()
 
     @property
@@ -111,12 +112,24 @@ class Session:
         began = time.perf_counter()
         result = self.safety.filter(self.state, self.goals, dt)
         filter_ms = (time.perf_counter() - began) * 1e3
+        self._note_traffic(result.info.get("routes"))
         self.state = self.backend.step(result.velocities, dt)
         events, self._events = self._events, []
         self.recorder.record(self.time_s, self.state, self.goals, result.velocities, events,
                              active=result.active, filter_ms=filter_ms)
         if self.realtime:
             self._sleep_to_next_tick(dt)
+
+    def _note_traffic(self, note: object) -> None:
+        """Log (event "traffic") and show each new traffic mode of the filter (the CBF's
+        lattice routes: planning, the verdict, an abandoned plan); plain reactive flight,
+        the only mode of small swarms, is not news."""
+        if not isinstance(note, str) or note == self._traffic:
+            return
+        self._traffic = note
+        if note != "reactive":
+            self.emit("traffic", note, mode=note)
+            self.heartbeat(f"  traffic: {note}")
 
     def hold(self, seconds: float) -> None:
         """Fly the current goals for ``seconds`` of simulated time."""
