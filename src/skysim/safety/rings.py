@@ -41,7 +41,8 @@ A turn is used (`find_turn`) when the lattice is square with a centre column and
 quarter turn leaves the drones at most RESIDUAL_SHARE of their straight displacement (mean
 X-Y lattice distance) to gather and settle. Measured (kinematic backend, N = 1000 spawn,
 antipodal swap, `skysim bench safety --drones 1000 --filter cbf --scenario swap-opposite`):
-see docs/safety-benchmark.md.
+gather 15, turn 40, settle 14 steps, planned in 12 ticks (0.6 s) while the swarm holds;
+all 1000 home after 111.0 s, d_min 0.805 m (reactive: 38.5 % in 120 s).
 """
 
 from __future__ import annotations
