@@ -3,8 +3,10 @@
 Every scenario starts on the spawn grid (1 m lattice at hover height, layers stacked 1 m
 up past 21 x 21, seeded +-5 cm jitter so no filter rides on perfect symmetry).
 
-- swap-opposite: the planner's "swap with the drone directly opposite" (point reflection
-  through the swarm's centre in X-Y; the goals are the start points permuted).
+- swap-opposite: the planner's "swap with the drone directly opposite" (each drone's goal
+  is the start point nearest its point reflection through the swarm's centroid, in 3D:
+  with a partial top layer the centroid sits off the grid's centre, so layers trade
+  places too; the goals are the start points permuted).
 - converge: "converge on one point" (all goals equal: the goals are *not* spaced r_min
   apart, so no filter can bring everyone there; the arrival target does not apply).
 - random-permutation: every drone flies to another drone's start point (seeded).
