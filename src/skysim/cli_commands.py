@@ -109,11 +109,18 @@ def handle_run(args: argparse.Namespace) -> int:
                             title=scenario.name if len(scenario.steps) > 1 else None,
                             progress=say if len(scenario.steps) > 1 else None,
                             heartbeat=lambda line: print(line, file=sys.stderr))
-    metrics, last = result.metrics, result.outcomes[-1]
+    metrics = result.metrics
     safety = (f"d_min {_metres(metrics['d_min_m'])} · v_peak {metrics['v_peak_mps']:.2f} m/s"
               f" · collisions {metrics['collisions']}")
     if "contacts" in metrics:  # engine-detected (the quadrotor backend)
         safety += f" · contacts {metrics['contacts']['drone_drone']} (MuJoCo)"
+    interrupted = any(event.kind == "interrupted" for event in result.recording.events)
+    last = result.outcomes[-1] if result.outcomes else None
+    if interrupted or last is None:
+        say(f"interrupted after {len(result.outcomes)} finished command(s) · {safety}")
+        say(f"wrote {out}/{{{', '.join(p.name for p in result.files)}}}")
+        print("skysim: interrupted", file=sys.stderr)
+        return 130
     if last.flown:
         summary = describe_outcome(last).replace(
             " · ", f" · flying at {config.sim.rate_hz:g} Hz · ", 1)

@@ -102,11 +102,30 @@ def _refly_commands(run: RecordedRun) -> Recording:
     session, recorder = _session(run)
     steps = run.steps or [(text, None) for text in run.commands]
     limit = run.recording.ticks if not run.complete else None
-    for text, max_time in steps:
+    holds = planning_holds(run.recording, session.config.sim.dt)
+    for (text, max_time), hold in zip(steps, holds + [0] * len(steps), strict=False):
+        session.hold(hold * session.config.sim.dt)
         session.command(text, max_time)
         if limit is not None and recorder.ticks >= limit:
             break
     return recorder.recording()
+
+
+def planning_holds(recording: Recording, dt: float) -> list[int]:
+    """Ticks the swarm held while each recorded command was planned (a realtime run, or
+    a loaded machine, ticks while the planner thinks; a re-flight plans at once), from
+    each "command" event to the next plan_applied / plan_rejected / plan_failed, or to the
+    end of the recording for a command interrupted while it was planned."""
+    holds, asked = [], None
+    for event in recording.events:
+        if event.kind == "command":
+            asked = event.time_s
+        elif event.kind in ("plan_applied", "plan_rejected", "plan_failed") and asked is not None:
+            holds.append(round((event.time_s - asked) / dt))
+            asked = None
+    if asked is not None and recording.ticks:
+        holds.append(round((float(recording.times[-1]) - asked) / dt))
+    return holds
 
 
 def _refly_goals(run: RecordedRun) -> Recording:

@@ -88,9 +88,11 @@ def test_ctrl_c_closes_the_recording_cleanly(tmp_path):
     try:
         _wait_for_bytes(path, 20_000, process)
         process.send_signal(signal.SIGINT)
-        process.wait(timeout=30)
+        _, stderr = process.communicate(timeout=30)  # reads the pipes, so none fills up
     finally:
         _stop(process)
+    assert process.returncode == 130, stderr.decode()
+    assert b"Traceback" not in stderr and b"skysim: interrupted" in stderr
     with path.open("rb") as handle:
         assert make_reader(handle).get_summary() is not None
     run = read_run(path)
@@ -186,3 +188,20 @@ def test_cli_replay_of_a_non_recording_is_a_one_line_error(tmp_path, capsys):
     (tmp_path / "x.mcap").write_bytes(b"not an mcap")
     assert main(["replay", str(tmp_path / "x.mcap")]) == 2
     assert "not a SkySim recording" in capsys.readouterr().err
+
+
+def test_verify_holds_as_long_as_the_recorded_planner_thought():
+    from skysim.config import Config
+    from skysim.control.session import Session
+    from skysim.replay import planning_holds
+    from skysim.telemetry.recorder import MemoryRecorder
+
+    recorder = MemoryRecorder()
+    session = Session(Config(seed=2), 3, recorder=recorder)
+    session.emit("command", CIRCLE, command=CIRCLE)
+    session.hold(0.25)  # 5 ticks of a slow (or realtime) planner
+    session.emit("plan_applied", CIRCLE)
+    session.hold(0.1)
+    session.emit("command", "move 1 m up", command="move 1 m up")
+    session.hold(0.15)  # interrupted while planning
+    assert planning_holds(recorder.recording(), 0.05) == [5, 3]
