@@ -32,7 +32,10 @@ def _start_realtime_run(out: Path) -> subprocess.Popen:
     """A 30-drone run ticking on the wall clock (converging takes ~15 s)."""
     command = [sys.executable, "-m", "skysim", "run", CIRCLE, "--drones", "30", "--realtime",
                "--no-plots", "--out", str(out)]
-    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # As from a terminal: a test run started in the background (nohup, `&`) inherits SIGINT
+    # ignored, and Python then never turns Ctrl-C into KeyboardInterrupt.
+    return subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 def _wait_for_bytes(path: Path, size: int, process: subprocess.Popen, limit_s: float = 30):
