@@ -7,6 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 from flying import fly_home
+from scipy.spatial import cKDTree
 from scipy.spatial.distance import pdist
 
 from skysim.config import Config, Geofence
@@ -138,11 +139,24 @@ def test_the_plan_moves_to_neighbours_and_turning_keeps_everyone_a_level_apart()
     assert closest >= 0.85 - 1e-9
 
 
-def test_a_dense_swap_flies_a_ring_turn_safely_and_everyone_arrives():
-    start = two_layers(seed=5)
-    goals = start[opposite_permutation(start)]
+def turn_goals(start: np.ndarray, degrees: float) -> np.ndarray:
+    """Each drone's goal: the start point nearest its start turned by degrees about Z."""
+    if degrees == 180:
+        return start[opposite_permutation(start)]
+    angle = np.radians(degrees)
+    rotation = np.array([[np.cos(angle), -np.sin(angle), 0], [np.sin(angle), np.cos(angle), 0],
+                         [0, 0, 1]])
+    nearest = cKDTree(start).query(start @ rotation.T)[1]
+    assert np.unique(nearest).size == start.shape[0]
+    return start[nearest]
+
+
+@pytest.mark.parametrize(("degrees", "seed"), [(180, 5), (90, 6), (-90, 7)])
+def test_a_dense_turn_flies_a_ring_turn_safely_and_everyone_arrives(degrees, seed):
+    start = two_layers(seed=seed)
+    goals = turn_goals(start, degrees)
     plan, why = fit_routes(start, goals, CONFIG.cbf, FENCE)
-    assert isinstance(plan, RoutePlan) and "ring turn of 180 deg" in why
+    assert isinstance(plan, RoutePlan) and f"ring turn of {degrees} deg" in why
     state, closest, notes = fly_home(CbfFilter(CONFIG), start, goals, CONFIG)
     assert any("ring turn" in note for note in notes)
     assert closest >= CONFIG.apf.r_min + CONFIG.cbf.margin_m - 1e-6
