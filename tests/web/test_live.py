@@ -124,3 +124,21 @@ def test_a_long_session_rolls_its_recording_over_instead_of_growing(live, monkey
         live.step()
     assert live.session.recorder is not first and live.episode == 1
     assert live.session.recorder.ticks < 20
+
+
+def test_a_dense_swarm_shows_its_traffic_mode_among_the_notes():
+    from dataclasses import replace
+
+    from skysim.config import Geofence
+
+    fence = Geofence(x_min=-4.0, x_max=4.0, y_min=-4.0, y_max=4.0, z_min=0.2, z_max=5.0)
+    config = Config(geofence=fence, filter="cbf")
+    live = LiveSession(replace(config, cbf=replace(config.cbf, route_min_drones=50)), 81)
+    try:
+        record = live.command("All drones swap positions with the drone directly opposite.")
+        step_until(live, lambda: record.done, max_steps=3000)
+        assert record.status == "converged", record.message
+        traffic = [note for note in record.notes if note.startswith("traffic: ")]
+        assert traffic == [traffic[-1]] and "ring turn of 180 deg" in traffic[0]
+    finally:
+        live.close()

@@ -120,6 +120,12 @@ class Session:
         if self.realtime:
             self._sleep_to_next_tick(dt)
 
+    @property
+    def traffic(self) -> str | None:
+        """The filter's latest traffic mode (``info["routes"]``: the CBF's lattice routes),
+        None for filters without one."""
+        return self._traffic
+
     def _note_traffic(self, note: object) -> None:
         """Log (event "traffic") and show each new traffic mode of the filter (the CBF's
         lattice routes: planning, the verdict, an abandoned plan); plain reactive flight,

@@ -171,12 +171,24 @@ class LiveSession:
         speeds = np.linalg.norm(state.velocities, axis=1)
         self._stats = _tick_stats(state.positions, speeds, error, sim.goal_tolerance_m)
         if self._flying is not None:
+            self._note_traffic(self._flying)
             self._judge_flight(error, float(speeds.max(initial=0.0)))
         recorder = self.session.recorder
         if isinstance(recorder, MemoryRecorder) and recorder.ticks * state.n > \
                 MAX_RECORDED_DRONE_TICKS:
             self.session.recorder = MemoryRecorder(dtype=np.float32)
             self.episode += 1
+
+    def _note_traffic(self, record: CommandRecord) -> None:
+        """Show the filter's traffic mode among the flying command's notes (one line, the
+        latest: "planning routes", then the verdict); plain reactive flight is no news."""
+        traffic = self.session.traffic
+        if traffic is None or traffic == "reactive":
+            return
+        line = f"traffic: {traffic}"
+        if line not in record.notes:
+            record.notes = [n for n in record.notes if not n.startswith("traffic: ")] + [line]
+            self.log.touch()
 
     def _judge_flight(self, error: np.ndarray, moving: float) -> None:
         record, sim, now = self._flying, self.config.sim, self.session.time_s
