@@ -1,6 +1,8 @@
 """Formation geometry: exact shapes for any N, placement in the geofence, and transforms.
 
-- ``shapes``: local-frame generators ``shape(n, **params) -> (n, 3)`` and ``SHAPES``.
+- ``shapes``: local-frame generators ``shape(n, **params) -> (n, 3)`` and ``SHAPES``
+  (the flat figures; the solid ones in ``solids``, their shared checks and building
+  blocks in ``primitives``).
 - ``layout``: ``build_formation(FormationSpec, n, geofence, r_min) -> Formation``, the
   sensible defaults (size, orientation, placement) and the spacing/geofence warnings.
 - ``transforms``: relative commands (translate, rotate, scale, swap with the opposite drone).
