@@ -111,7 +111,7 @@ def along_ring(columns: np.ndarray, centre: np.ndarray, clockwise: bool) -> np.n
     """(N, 2) int: each column one step along its ring (counter-clockwise unless
     clockwise; the centre column stays)."""
     x, y = (columns - centre).T
-    if clockwise:  # mirroring in X reverses the sense: step there and mirror back
+    if clockwise:  # mirroring y -> -y reverses the sense: step there and mirror back
         y = -y
     k = np.maximum(np.abs(x), np.abs(y))
     right, top = (x == k) & (y < k), (y == k) & (x > -k)
