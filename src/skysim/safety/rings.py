@@ -72,6 +72,12 @@ class RingTurn:
     centre: np.ndarray
     residual: float
 
+    @property
+    def degrees(self) -> int:
+        """The turn as flown, counter-clockwise positive: 90, 180 or -90 (three quarters
+        counter-clockwise are one quarter clockwise, the shorter way round)."""
+        return -90 if self.quarters == 3 else 90 * self.quarters
+
 
 class ManhattanRow:
     """Lattice distance from each cell to one goal cell, cells (0 ... V-1) as indices:
@@ -200,8 +206,9 @@ class RingPlanner:
         self._pibt = PibtPlanner(self.current, self.slots, lattice.neighbours,
                                  manhattan_rows(lattice, self.slots), seed)
         ring = ring_of(lattice.grid[self.slots, :2], turn.centre)
-        self._clockwise = turn.quarters == 3
-        self._turn_steps = ring * (2 if self._clockwise else 2 * turn.quarters)
+        self._clockwise = turn.degrees < 0
+        self._turn_steps = ring * (abs(turn.degrees) // 45)  # 2k columns per quarter
+        self._turn_length = int(self._turn_steps.max(initial=0))
         self._turned = 0
         self.phase_steps = {"gather": 0, "turn": 0, "settle": 0}
 
@@ -217,21 +224,20 @@ class RingPlanner:
 
     def step(self) -> np.ndarray:
         """Advance the plan one step; returns the new cells (N,) int."""
-        self.phase = self._phase()
-        if self.phase == "turn":
-            self.current = self._turn_step()
-            if self._turned >= self._turn_steps.max(initial=0):
-                self._pibt = PibtPlanner(self.current, self.goals, self.lattice.neighbours,
-                                         manhattan_rows(self.lattice, self.goals), self.seed)
-        else:
-            self.current = self._pibt.step()
-        self.phase_steps[self.phase] += 1
+        phase = self._phase()
+        if phase == "settle" and self.phase != "settle":
+            self._pibt = PibtPlanner(self.current, self.goals, self.lattice.neighbours,
+                                     manhattan_rows(self.lattice, self.goals), self.seed)
+        self.phase = phase
+        self.current = self._turn_step() if phase == "turn" else self._pibt.step()
+        self.phase_steps[phase] += 1
         return self.current.copy()
 
     def _phase(self) -> str:
+        """The phase of the next step."""
         if self.phase == "gather" and self._pibt.done:
-            return "turn"
-        if self.phase == "turn" and self._turned >= self._turn_steps.max(initial=0):
+            return "settle" if self._turn_length == 0 else "turn"
+        if self.phase == "turn" and self._turned >= self._turn_length:
             return "settle"
         return self.phase
 

@@ -20,7 +20,7 @@ from skysim.config import Geofence
 from skysim.safety.lattice import Lattice, build_lattice, fit_offset, lane_costs, move_graph
 from skysim.safety.pibt import PibtPlanner
 from skysim.safety.rings import RingPlanner, RingTurn, assign_slots, find_turn, slot_costs
-from skysim.safety.routes import HOME_SHARE, SNAP_M, RoutePlan
+from skysim.safety.routes import HOME_SHARE, SNAP_M, LatticePlanner, RoutePlan
 
 TABLE_GOALS_PER_TICK = 32
 """Dijkstra runs (one per distinct goal cell) per tick: ~22 ms at the default fence."""
@@ -69,10 +69,8 @@ class RouteBuilder:
             return
         if self.plan is None:  # a slice of its own: ~15 ms at N = 1000
             rows = [self._tables[w] for w in self._which.tolist()]
-            planner = PibtPlanner(self.start, self.goal_cells, self.lattice.neighbours, rows,
-                                  self.seed)
-            self.plan = RoutePlan(self.lattice.centres, self.start, self.goal_cells,
-                                  self.goals, planner, self.params.route_max_steps)
+            self._begin(PibtPlanner(self.start, self.goal_cells, self.lattice.neighbours,
+                                    rows, self.seed))
             return
         self.plan.extend(plan_steps_per_tick(self.start.size))
         if self.plan.complete or self._too_slow_already():
@@ -88,21 +86,23 @@ class RouteBuilder:
             self._slot_costs = slot_costs(self.lattice, self.start, self.goal_cells, self.turn)
             return
         if self.plan is None:
-            planner = RingPlanner(self.lattice, self.start, self.goal_cells, self.turn,
-                                  assign_slots(*self._slot_costs), self.seed)
-            self.plan = RoutePlan(self.lattice.centres, self.start, self.goal_cells,
-                                  self.goals, planner, self.params.route_max_steps)
+            self._begin(RingPlanner(self.lattice, self.start, self.goal_cells, self.turn,
+                                    assign_slots(*self._slot_costs), self.seed))
             return
         self.plan.extend(plan_steps_per_tick(self.start.size))
         if self.plan.complete:
             self.finished = True
-            turns = self.turn.quarters * 90 if self.turn.quarters < 3 else -90
             if self.plan.planner.done:
-                self.note = (f"routes planned: ring turn of {turns} deg, "
+                self.note = (f"routes planned: ring turn of {self.turn.degrees} deg, "
                              f"{self.plan.planned} lattice steps")
             else:
                 self.plan = None
                 self.note = f"ring turn not complete after {self.params.route_max_steps} steps"
+
+    def _begin(self, planner: LatticePlanner) -> None:
+        """The plan that ``planner`` will extend, from the start cells."""
+        self.plan = RoutePlan(self.lattice.centres, self.start, self.goal_cells, self.goals,
+                              planner, self.params.route_max_steps)
 
     def _step_limit(self) -> float:
         """The gate: HOME_SHARE must be home within this many lattice steps."""

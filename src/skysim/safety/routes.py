@@ -27,15 +27,10 @@ drones not yet home then finish reactively.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 from scipy.spatial import cKDTree
-
-from skysim.safety.pibt import PibtPlanner
-
-if TYPE_CHECKING:
-    from skysim.safety.rings import RingPlanner
 
 ADVANCE_M = 0.05
 """A drone this close to its waypoint may head on to the next one, m (small: drones keep
@@ -50,12 +45,31 @@ HOME_SHARE = 0.95
 """The plan-quality gate counts the step by which this share of drones is home."""
 
 
+class LatticePlanner(Protocol):
+    """What a `RoutePlan` extends: synchronous lattice steps, one per `step` (PIBT,
+    `skysim.safety.pibt`; ring turns, `skysim.safety.rings`)."""
+
+    @property
+    def done(self) -> bool:
+        """True once every drone is at its goal cell."""
+        ...
+
+    @property
+    def step_cost(self) -> float:
+        """Planning work of the next step, in PIBT steps."""
+        ...
+
+    def step(self) -> np.ndarray:
+        """The next step's cells, (N,) int."""
+        ...
+
+
 class RoutePlan:
     """A PIBT plan on a lattice and its execution state; made by
     `skysim.safety.route_builder` (`start_routes`, `fit_routes`)."""
 
     def __init__(self, centres: np.ndarray, start: np.ndarray, goal_cells: np.ndarray,
-                 goals: np.ndarray, planner: PibtPlanner | RingPlanner, max_steps: int) -> None:
+                 goals: np.ndarray, planner: LatticePlanner, max_steps: int) -> None:
         n = start.size
         self.centres, self.goal_cells, self.goals = centres, goal_cells, goals
         self.planner, self.max_steps = planner, max_steps
