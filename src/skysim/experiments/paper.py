@@ -35,7 +35,7 @@ class Case:
 SCENARIO_A = (
     ("circle r=2 m", "Form a circle with a radius of 2 meters.", None),
     ("sphere r=2 m", "Form a sphere of radius 2 meters.", None),
-    ("5x6 grid at 2 m", "Form a 5x6 grid at a height of 2 meters.", None),
+    ("5x6 grid at 2 m", "Form a 5x6 grid at a height of 2 meters.", 30),
     ("3D cube", "Form a 3D cube.", None),
     ("Christmas tree", "Form a christmas tree.", None),
     ("star", "Form a star.", None),

@@ -5,6 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Protocol
 
+import numpy as np
+
 from skysim.config import ApfParams, Geofence
 from skysim.registry import Registry
 from skysim.types import Plan, SwarmState
@@ -17,6 +19,8 @@ class PlanContext:
     geofence: Geofence = field(default_factory=Geofence)
     r_min: float = ApfParams().r_min
     """Safety radius, m: formations spaced closer than this get a warning."""
+    home: np.ndarray | None = None
+    """Where each drone started, (N, 3) m, world ("return home"); None when unknown."""
 
 
 class Planner(Protocol):

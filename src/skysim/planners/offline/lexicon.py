@@ -13,13 +13,13 @@ SMALL_NUMBERS = {
     "zero": 0, "nought": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5,
     "six": 6, "seven": 7, "eight": 8, "nine": 9, "ten": 10, "eleven": 11, "twelve": 12,
     "thirteen": 13, "fourteen": 14, "fifteen": 15, "sixteen": 16, "seventeen": 17,
-    "eighteen": 18, "nineteen": 19, "dozen": 12,
+    "eighteen": 18, "nineteen": 19,
 }
 TENS = {
     "twenty": 20, "thirty": 30, "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70,
     "eighty": 80, "ninety": 90,
 }
-SCALES = {"hundred": 100, "thousand": 1000}
+SCALES = {"dozen": 12, "hundred": 100, "thousand": 1000}
 FRACTIONS = {"half": 0.5, "quarter": 0.25}
 CONSTANTS = {"pi": math.pi}
 
@@ -65,7 +65,7 @@ SHAPE_WORDS: dict[str, str] = {
     "enneagon": "polygon", "decagon": "polygon", "hendecagon": "polygon",
     "dodecagon": "polygon",
     "v": "v", "v formation": "v", "v shape": "v", "wedge": "v", "chevron": "v",
-    "line": "line", "straight line": "line", "row": "line", "single file": "line",
+    "line": "line", "line up": "line", "straight line": "line", "row": "line", "single file": "line",
     "linear": "line",
     "triangle": "triangle", "triangular": "triangle",
     "square": "square",
@@ -196,12 +196,14 @@ ACTION_VERBS: dict[str, str] = {
     "widen": "scale", "compress": "scale", "inflate": "scale", "increase": "scale",
     "reduce": "scale", "decrease": "scale",
     "set": "move", "change": "move", "adjust": "move", "bring": "move",
-    "swap": "swap", "switch": "swap", "exchange": "swap", "trade": "swap",
+    "swap": "swap", "exchange": "swap", "trade": "swap",
+    "land": "land", "touchdown": "land", "takeoff": "takeoff", "launch": "takeoff",
+    "return": "home", "mirror": "mirror", "flip": "mirror", "reflect": "mirror",
     "converge": "converge", "gather": "converge", "meet": "converge",
     "collapse": "converge", "cluster": "converge", "assemble": "converge",
     "regroup": "converge", "rendezvous": "converge", "huddle": "converge",
     "hold": "hold", "stop": "hold", "stay": "hold", "hover": "hold", "freeze": "hold",
-    "halt": "hold", "wait": "hold", "pause": "hold", "remain": "hold", "keep": "hold",
+    "halt": "hold", "pause": "hold", "remain": "hold", "keep": "hold",
 }
 # Multi-word cues that decide the action on their own.
 ACTION_PHRASES: dict[str, str] = {
@@ -209,7 +211,18 @@ ACTION_PHRASES: dict[str, str] = {
     "same point": "converge", "same spot": "converge", "same place": "converge",
     "bunch up": "converge", "close in": "converge",
     "directly opposite": "swap", "change places": "swap", "switch places": "swap",
-    "swap places": "swap", "trade places": "swap",
+    "swap places": "swap", "trade places": "swap", "switch positions": "swap",
+    "switch spots": "swap", "switch sides": "swap", "change positions": "swap",
+    "touch down": "land", "set down": "land", "come down and land": "land",
+    "take off": "takeoff", "lift off": "takeoff", "liftoff": "takeoff",
+    "go home": "home", "come home": "home", "fly home": "home", "head home": "home",
+    "back home": "home", "return home": "home", "to the start": "home",
+    "where you started": "home", "starting positions": "home", "start positions": "home",
+    "starting position": "home", "start position": "home", "to base": "home",
+    "launch positions": "home", "original positions": "home",
+    "swap left and right": "mirror", "mirror image": "mirror",
+    "back up": "move", "back off": "move", "back away": "move",
+    "gather round": "converge", "gather around": "converge", "spread out": "scale",
     "twice as big": "scale", "twice as large": "scale", "twice the size": "scale",
     "bigger": "scale", "larger": "scale",
     "smaller": "scale", "wider": "scale", "tighter": "scale", "scale up": "scale",
@@ -217,7 +230,7 @@ ACTION_PHRASES: dict[str, str] = {
     "hold position": "hold", "in place": "hold", "where you are": "hold",
     "stand still": "hold", "stay put": "hold",
 }
-GROW_WORDS = ("expand", "grow", "enlarge", "spread", "widen", "bigger", "larger", "wider",
+GROW_WORDS = ("expand", "grow", "enlarge", "spread", "spread out", "widen", "bigger", "larger", "wider",
               "inflate", "scale up", "increase")
 SHRINK_WORDS = ("shrink", "contract", "tighten", "smaller", "tighter", "compress",
                 "scale down", "reduce", "decrease")

@@ -1,8 +1,11 @@
 """English command -> `FormationSpec` (a new shape) or `RelativeSpec` (act on the swarm).
 
-Deterministic and table driven (see ``lexicon``). A command that names no shape and no
-action, or one whose numbers contradict themselves, raises `CommandNotUnderstood` with what
-was understood and examples that work. Nothing from the text is ever evaluated.
+Deterministic and table driven (see ``lexicon``). First ``intent`` makes sure the text is
+an order to fly now (no negation, condition or question); then the shape or action is
+read, each reader marking the words it used; last ``coverage`` refuses the plan if any
+meaningful word was left unused. A command that names no shape and no action, or whose
+numbers contradict themselves, raises `CommandNotUnderstood` with what was understood and
+examples that work. Nothing from the text is ever evaluated.
 """
 
 from __future__ import annotations
@@ -12,10 +15,13 @@ from dataclasses import dataclass
 from skysim.errors import CommandNotUnderstood
 from skysim.formations.layout import FormationSpec
 from skysim.planners.offline import lexicon as lx
+from skysim.planners.offline.coverage import check_coverage
+from skysim.planners.offline.intent import check_intent, halt_span
 from skysim.planners.offline.quantities import Scan, scan
 from skysim.planners.offline.relative import RelativeSpec, find_action, parse_relative
 from skysim.planners.offline.roles import bind
 from skysim.planners.offline.shapes import parse_shape
+from skysim.planners.readback import describe
 
 _SHAPE_PHRASES = sorted(lx.SHAPE_WORDS, key=lambda p: -len(p.split()))
 _NEW_MARKERS = {"a", "an", "into", "in", "as", "of", *lx.FORM_VERBS}
@@ -29,6 +35,12 @@ class ParseResult:
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
     drones: int | None = None
+
+    def spec_dict(self) -> dict[str, object]:
+        """The spec's JSON form, with ``kind`` ("shape" or "relative")."""
+        if isinstance(self.spec, FormationSpec):
+            return {"kind": "shape", **self.spec.to_dict()}
+        return self.spec.to_dict()
 
 
 @dataclass(frozen=True)
@@ -51,16 +63,31 @@ def parse(text: str) -> ParseResult:
     if not isinstance(text, str) or not text.strip():
         raise CommandNotUnderstood("empty command; try e.g. " + ", ".join(lx.EXAMPLES[:3]))
     words = scan(text)
+    check_intent(words)
     chained = next((w for w in lx.SEQUENCE_WORDS if words.has(w)), None)
     if chained is not None:
         raise CommandNotUnderstood(f"one command at a time, please ('{chained}' chains "
                                    "several); send each step as its own command")
+    result = _interpret(words)
+    check_coverage(words, describe(result.spec_dict()))
+    return result
+
+
+def _interpret(words: Scan) -> ParseResult:
+    """The spec, marking on ``words`` every token it used."""
+    halt = halt_span(words)
+    if halt is not None and (len(halt) > 1 or words.word(halt[0]) != "stop"):
+        words.use(*halt)
+        said = " ".join(words.word(i) for i in halt)
+        return ParseResult(RelativeSpec("hold"), (f"read '{said}' as: hold position",))
     mentions = find_shapes(words)
     new = [m for m in mentions if not m.reference]
     action = find_action(words)
     if new or (mentions and action is None):
         return _shape_result(words, new or mentions)
     if action is not None:
+        for mention in mentions:  # "rotate the circle": the formation flying now
+            words.use_span(mention.index, mention.index + len(mention.word.split()))
         notes: list[str] = []
         return ParseResult(parse_relative(words, action, notes), tuple(notes))
     implied = _implied_shape(words)
@@ -85,9 +112,7 @@ def find_shapes(words: Scan) -> list[ShapeMention]:
 
 
 def _not_a_shape(words: Scan, i: int, phrase: str) -> bool:
-    """"line up" is a verb, "5 row(s)" a count, "v" only counts as a word of its own."""
-    if phrase == "line" and words.word(i + 1) == "up":
-        return True
+    """"5 row(s)" is a count, "cubic lattice" a cube."""
     if phrase == "row" and i > 0 and words.tokens[i - 1].value is not None:
         return True
     return phrase == "lattice" and words.word(i - 1) in ("cube", "cubic")
@@ -107,6 +132,9 @@ def _is_reference(words: Scan, i: int) -> bool:
 def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
     ranked = sorted(mentions, key=lambda m: lx.SHAPE_PRIORITY.index(m.shape))
     chosen = ranked[0]
+    for mention in mentions:
+        words.use_span(mention.index, mention.index + len(mention.word.split()))
+    words.use(*(i for i, t in enumerate(words.tokens) if t.text in lx.FORM_VERBS))
     spec, draft = parse_shape(words, chosen.shape, chosen.word)
     others = sorted({m.word for m in ranked if m.shape != chosen.shape})
     if others:

@@ -26,7 +26,9 @@ from skysim.formations import (
 )
 from skysim.formations.layout import SPACING_TOLERANCE_M, FormationSpec
 from skysim.planners.base import PLANNERS, PlanContext
-from skysim.planners.offline.parser import parse
+from skysim.planners.offline.intent import NotFlown
+from skysim.planners.offline.parser import ParseResult, parse
+from skysim.planners.readback import flight_summary, read_back
 from skysim.planners.offline.relative import RelativeSpec
 from skysim.types import Plan, SwarmState
 
@@ -42,7 +44,7 @@ class OfflinePlanner:
         Raises `CommandNotUnderstood` (language) or `PlanRejected` (impossible geometry).
         """
         start = time.perf_counter()
-        result = parse(command)
+        result = _parse(command, state)
         if isinstance(result.spec, FormationSpec):
             goals, notes, warnings = _shape_goals(result.spec, result.drones, state, ctx)
             spec = {"kind": "shape", **result.spec.to_dict()}
@@ -53,19 +55,39 @@ class OfflinePlanner:
             ordered = True
         return Plan(command=command, planner=self.name, goals=goals, ordered=ordered,
                     latency_s=time.perf_counter() - start,
-                    notes=(*result.notes, *notes), warnings=(*result.warnings, *warnings),
-                    spec=spec)
+                    notes=(read_back(spec, goals), *result.notes, *notes),
+                    warnings=(*result.warnings, *warnings), spec=spec)
+
+
+def _parse(command: str, state: SwarmState) -> ParseResult:
+    """`parse`, with a question about the swarm answered from ``state`` in the refusal."""
+    try:
+        return parse(command)
+    except NotFlown as error:
+        if error.kind != "question":
+            raise
+        moving = float(np.linalg.norm(state.velocities, axis=1).max()) if state.n else 0.0
+        raise NotFlown(f"{error}. Now: {flight_summary(state.positions)}; fastest drone "
+                       f"{moving:.2f} m/s", error.kind, error.word) from None
 
 
 def _shape_goals(spec: FormationSpec, drones: int | None, state: SwarmState,
                  ctx: PlanContext) -> tuple[np.ndarray, list[str], list[str]]:
     """Formation slots (N, 3) m; ``drones`` is the count the command said, if any."""
+    _check_slots(spec, drones, state.n)
     formation = build_formation(spec, state.n, ctx.geofence, ctx.r_min)
-    warnings = list(formation.warnings)
-    if drones is not None and drones != state.n:
-        warnings.insert(0, f"the command says {drones} drones but the swarm has "
-                           f"{state.n}; planned for {state.n}")
-    return formation.points, list(formation.notes), warnings
+    return formation.points, list(formation.notes), list(formation.warnings)
+
+
+def _check_slots(spec: FormationSpec, drones: int | None, n: int) -> None:
+    """Refuse a formation whose stated size does not match the swarm's ``n`` drones."""
+    if drones is not None and drones != n:
+        raise PlanRejected(f"the command asks for {drones} drones but the swarm has {n}; "
+                           "nothing is flown")
+    rows, cols = spec.params.get("rows"), spec.params.get("cols")
+    if spec.shape == "grid" and rows and cols and rows * cols != n:
+        raise PlanRejected(f"a {rows}×{cols} grid has {rows * cols} places but the swarm has "
+                           f"{n} drones; give rows × columns = {n} or leave the counts out")
 
 
 def _relative_goals(spec: RelativeSpec, state: SwarmState,
@@ -74,11 +96,13 @@ def _relative_goals(spec: RelativeSpec, state: SwarmState,
     if state.n == 0:
         raise PlanRejected("the swarm has no drones to move")
     notes: list[str] = []
+    if spec.action == "home":
+        return _home_goals(positions, ctx), notes, []
     try:
         goals = _transform(spec, positions, notes)
     except ValueError as error:
         raise PlanRejected(str(error)) from None
-    return goals, notes, _relative_warnings(goals, ctx)
+    return goals, notes, _relative_warnings(spec, goals, ctx)
 
 
 def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> np.ndarray:
@@ -102,7 +126,28 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
         point = _fill(spec.point, centroid)
         notes.append("converging on ({:.2f}, {:.2f}, {:.2f}) m".format(*point))
         return converge(positions, point)
+    if spec.action == "land":
+        return np.column_stack([positions[:, :2], np.zeros(len(positions))])
+    if spec.action == "takeoff":
+        return np.column_stack([positions[:, :2], np.full(len(positions), spec.altitude)])
+    if spec.action == "mirror":
+        k = 0 if spec.axis == "x" else 1
+        goals = positions.copy()
+        goals[:, k] = 2.0 * centroid[k] - positions[:, k]
+        return goals
     return positions.copy()
+
+
+def _home_goals(positions: np.ndarray, ctx: PlanContext) -> np.ndarray:
+    """Each drone's start position (``ctx.home``, (N, 3) m) as its goal."""
+    if ctx.home is None:
+        raise PlanRejected("no start positions are known for this swarm, so there is no "
+                           "home to return to")
+    home = np.asarray(ctx.home, dtype=np.float64)
+    if home.shape != positions.shape:
+        raise PlanRejected(f"the swarm's start positions are for {len(home)} drones, "
+                           f"it has {len(positions)}")
+    return home.copy()
 
 
 def _fill(point: tuple[float | None, ...] | None, default: np.ndarray) -> np.ndarray:
@@ -112,14 +157,14 @@ def _fill(point: tuple[float | None, ...] | None, default: np.ndarray) -> np.nda
     return np.array([default[k] if c is None else float(c) for k, c in enumerate(point)])
 
 
-def _relative_warnings(goals: np.ndarray, ctx: PlanContext) -> list[str]:
+def _relative_warnings(spec: RelativeSpec, goals: np.ndarray, ctx: PlanContext) -> list[str]:
     warnings = []
     spacing = min_spacing(goals)
     if spacing < ctx.r_min - SPACING_TOLERANCE_M:
         warnings.append(f"goals come within {spacing:.2f} m of each other, below the safety "
                         f"radius {ctx.r_min:.2f} m: the safety filter will keep drones apart")
     lowest = float(goals[:, 2].min())
-    if lowest < ctx.geofence.min_safe_altitude_m:
+    if lowest < ctx.geofence.min_safe_altitude_m and spec.action != "land":
         warnings.append(f"the lowest goal is at {lowest:.2f} m, below the minimum safe "
                         f"altitude {ctx.geofence.min_safe_altitude_m:.2f} m")
     return warnings

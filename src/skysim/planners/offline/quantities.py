@@ -8,7 +8,7 @@ percentages ratios (50 % -> 0.5); a bare number keeps its value and ``dim=None``
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from skysim.errors import CommandNotUnderstood
 from skysim.planners.offline import lexicon as lx
@@ -22,6 +22,16 @@ _CHAR_MAP = str.maketrans({"×": " x ", "−": "-", "–": "-", "—": " ", "°"
 _GRID_X = re.compile(r"(\d)\s*[x*]\s*(?=\d)")
 _THREE_D = re.compile(r"\b[23] ?-?d\b")
 _WORD_HYPHEN = re.compile(r"(?<=[a-z0-9])-(?=[a-z0-9])")
+_LENGTH_UNITS = "|".join(sorted((u for u in lx.UNITS if u.isalpha()), key=len, reverse=True))
+# "2,5 m" is 2.5 m (a comma decimal needs a unit after it: "1,2" alone is a list)
+_COMMA_DECIMAL = re.compile(rf"(?<![\d,.])(\d+),(\d{{1,2}})(?=\s*(?:{_LENGTH_UNITS})\b)")
+_CONTRACTIONS = ((re.compile(r"\bwon'?t\b"), "will not"), (re.compile(r"\bcan'?t\b"), "can not"),
+                 (re.compile(r"\bain'?t\b"), "is not"), (re.compile(r"n't\b"), " not"),
+                 (re.compile(r"\blet's\b"), "let us"), (re.compile(r"'d\b"), " would"),
+                 (re.compile(r"'ll\b"), " will"), (re.compile(r"'re\b"), " are"),
+                 (re.compile(r"'m\b"), " am"), (re.compile(r"'ve\b"), " have"),
+                 (re.compile(r"'s\b"), " is"))
+_NOT_NUMBERS = {"nan", "inf", "infinity", "infinite", "infinitely"}
 _TOKEN = re.compile(r"-?(?:\d+(?:\.\d+)?|\.\d+)(?:e\d{1,3}(?![a-z]))?|[a-z]+|[^\s\w]")
 MAX_NUMBER = 1e6
 """Larger (or non-finite) numbers are refused: no formation is a thousand kilometres."""
@@ -64,6 +74,28 @@ class Scan:
     text: str
     tokens: tuple[Token, ...]
     quantities: tuple[Quantity, ...]
+    used: set[int] = field(default_factory=set, compare=False)
+    """Token indices the parse has accounted for (see ``coverage``)."""
+
+    def use(self, *indices: int) -> None:
+        """Mark tokens ``indices`` as understood and used."""
+        self.used.update(i for i in indices if 0 <= i < len(self.tokens))
+
+    def use_span(self, start: int, end: int) -> None:
+        """Mark tokens ``start`` to ``end`` (exclusive) as used."""
+        self.use(*range(start, end))
+
+    def use_quantity(self, q: Quantity) -> None:
+        """Mark a quantity's number and unit tokens as used."""
+        self.use_span(q.start, q.end)
+
+    def use_phrase(self, phrase: str) -> bool:
+        """Mark every occurrence of ``phrase`` as used; True when there was one."""
+        length = len(phrase.split())
+        starts = self.find(phrase)
+        for i in starts:
+            self.use_span(i, i + length)
+        return bool(starts)
 
     def word(self, i: int) -> str:
         """Token text at ``i``, or "" outside the command."""
@@ -102,6 +134,9 @@ def normalise(text: str) -> str:
         raise CommandNotUnderstood(
             f"command too long ({len(text)} characters; the limit is {MAX_COMMAND_CHARS})")
     out = text.lower().translate(_CHAR_MAP).replace("per cent", "percent")
+    for pattern, replacement in _CONTRACTIONS:
+        out = pattern.sub(replacement, out)
+    out = _COMMA_DECIMAL.sub(r"\1.\2", out)
     out = _GRID_X.sub(r"\1 by ", out)
     out = _THREE_D.sub(" threedim ", out)
     return _WORD_HYPHEN.sub(" ", out)
@@ -110,6 +145,10 @@ def normalise(text: str) -> str:
 def scan(text: str) -> Scan:
     """Tokenise ``text`` and read its quantities (see the module docstring)."""
     raw = _TOKEN.findall(normalise(text))
+    bad = next((w for w in raw if w in _NOT_NUMBERS), None)
+    if bad is not None:
+        raise CommandNotUnderstood(f"'{bad}' is not a number a drone can fly: every size, "
+                                   "distance and angle must be a finite number")
     tokens = _numbers(raw)
     return Scan(text, tuple(tokens), tuple(_quantities(tokens)))
 
@@ -138,6 +177,8 @@ def _read_number(words: list[str], i: int) -> tuple[float, int] | None:
     nxt = words[i + 1] if i + 1 < len(words) else ""
     if w in ("a", "an") and nxt in lx.ARTICLE_UNITS:
         return 1.0, i + 1
+    if w in ("a", "an") and nxt in lx.SCALES:
+        return _read_tail(words, *_read_words(words, i + 1))
     if w in ("a", "an") and nxt in lx.FRACTIONS:
         w, i, nxt = nxt, i + 1, words[i + 2] if i + 2 < len(words) else ""
     if w in lx.FRACTIONS:
@@ -146,7 +187,7 @@ def _read_number(words: list[str], i: int) -> tuple[float, int] | None:
         return lx.FRACTIONS[w], i + skip
     if _is_digits(w):
         value, j = float(w), i + 1
-    elif w in lx.SMALL_NUMBERS or w in lx.TENS or w in lx.CONSTANTS:
+    elif w in lx.SMALL_NUMBERS or w in lx.TENS or w in lx.CONSTANTS or w in lx.SCALES:
         value, j = _read_words(words, i)
     else:
         return None
@@ -192,6 +233,10 @@ def _read_tail(words: list[str], value: float, j: int) -> tuple[float, int]:
         return value * lx.FRACTIONS[words[j - 1].rstrip("s").replace("halve", "half")], j + skip
     if _at(words, j) == "pi":
         return value * lx.CONSTANTS["pi"], j + 1
+    if _is_digits(_at(words, j)) and _at(words, j + 1) == "/" and _is_digits(_at(words, j + 2)):
+        numerator, denominator = float(words[j]), float(words[j + 2])
+        if 0 < numerator < denominator:
+            return value + numerator / denominator, j + 3  # "2 1/2"
     if _at(words, j) == "/" and _is_digits(_at(words, j + 1)) and float(words[j + 1]) != 0:
         return value / float(words[j + 1]), j + 2
     return value, j

@@ -14,9 +14,12 @@ from skysim.planners.offline.quantities import Quantity, Scan
 from skysim.planners.offline.roles import Point, find_point
 
 Vector = tuple[float, float, float]
-ACTION_PRIORITY = ("swap", "converge", "rotate", "scale", "climb", "descend", "move", "hold")
+ACTION_PRIORITY = ("mirror", "swap", "converge", "land", "takeoff", "home", "rotate", "scale",
+                   "climb", "descend", "move", "hold")
 DEFAULT_STEP_M = 1.0
 DEFAULT_GROW = 1.5
+DEFAULT_TAKEOFF_M = 1.0
+"""Take-off height when none is said, m (the paper's hover height)."""
 _DIR_FILLERS = {"by", "of", "the", "to", "a", "an", "about", "roughly", "exactly", "some",
                 "another", "further", "more", "farther", "extra", "its", "your", "along",
                 "in", "on", "swarm", "formation", "drones", "group", "everyone", "all", "them",
@@ -27,6 +30,9 @@ _TARGET_SKIP = {"a", "an", "the", "of", "height", "altitude", "elevation", "leve
                 "flight", "hover", "hovering"}
 _TARGET_WORDS = ("above the ground", "off the ground", "above ground", "altitude", "height",
                  "high", "elevation")
+_TARGET_MARKS = {"height", "altitude", "elevation", "level", "new", "flight", "hover",
+                 "hovering", "up", "down", "upward", "upwards", "downward", "downwards",
+                 "higher", "lower", "to", "at"}
 _VERTICAL = {"up", "upward", "upwards", "down", "downward", "downwards", "higher", "lower"}
 _AXIS_VECTORS = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
@@ -39,7 +45,9 @@ class RelativeSpec:
         (mean altitude, m), "rotate" (angle_deg about the vertical through point or the
         centroid), "scale" (factor about the centroid), "swap" (with the opposite drone),
         "converge" (point m; None = current centroid; a None z = current mean altitude),
-        "hold" (stay).
+        "hold" (stay), "land" (each drone straight down to z = 0), "takeoff" (each drone
+        straight up to ``altitude``), "home" (each drone back to its start), "mirror"
+        (each drone reflected through the centroid's plane normal to ``axis``, "x" or "y").
     """
 
     action: str
@@ -48,6 +56,7 @@ class RelativeSpec:
     angle_deg: float | None = None
     factor: float | None = None
     point: Point | None = None
+    axis: str | None = None
 
     def to_dict(self) -> dict[str, object]:
         """JSON-able form: {"kind": "relative", "action": ..., "offset_m": [...], ...}."""
@@ -79,8 +88,42 @@ def find_action(scan: Scan) -> str | None:
     return action
 
 
+_VERB_GROUPS = {"takeoff": {"takeoff", "climb"}, "land": {"land", "descend"},
+                "home": {"home", "move"}, "mirror": {"mirror"},
+                "move": {"move", "climb", "descend"}, "climb": {"move", "climb"},
+                "descend": {"move", "descend"}, "hold": {"hold"}, "rotate": {"rotate"},
+                "scale": {"scale"}, "swap": {"swap"}, "converge": {"converge", "move"}}
+_ACTION_WORDS = {
+    "swap": ("opposite", "across", "directly", "diagonally", "partner", "counterpart",
+             "other side", "far side", "opposite side"),
+    "converge": ("point", "spot", "single", "one", "together", "centre", "center", "same",
+                 "middle", "common"),
+    "scale": ("times", "the size", "size", "as big", "as large", "big", "large", "factor",
+              "by a factor"),
+    "rotate": ("around", "round", "about face"),
+}
+
+
+def use_action_words(scan: Scan, action: str) -> None:
+    """Mark the verbs and cue words that asked for ``action`` (and its kin) as used."""
+    group = _VERB_GROUPS.get(action, {action})
+    scan.use(*(i for i, t in enumerate(scan.tokens)
+               if t.value is None and lx.ACTION_VERBS.get(t.text) in group))
+    for phrase, named in lx.ACTION_PHRASES.items():
+        if named in group:
+            scan.use_phrase(phrase)
+    for phrase in _ACTION_WORDS.get(action, ()):
+        scan.use_phrase(phrase)
+    if action == "scale":
+        for phrase in (*lx.GROW_WORDS, *lx.SHRINK_WORDS, *lx.MULTIPLIER_WORDS):
+            scan.use_phrase(phrase)
+
+
 def parse_relative(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
     """The `RelativeSpec` for ``action``; appends assumptions to ``notes``."""
+    use_action_words(scan, action)
+    if action in _PHASES:
+        return _PHASES[action](scan, notes)
     if action in ("move", "climb", "descend", "hold"):
         return _movement(scan, action, notes)
     if action == "rotate":
@@ -94,12 +137,63 @@ def parse_relative(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
     return _convergence(scan, notes)
 
 
+def _landing(scan: Scan, notes: list[str]) -> RelativeSpec:
+    for phrase in ("straight down", "down", "ground", "on the ground", "where you are",
+                   "in place", "right here", "here"):
+        scan.use_phrase(phrase)
+    return RelativeSpec("land")
+
+
+def _takeoff(scan: Scan, notes: list[str]) -> RelativeSpec:
+    use_action_words(scan, "hold")  # "take off and hover at 1.5 m"
+    target = next((q for q in scan.quantities if q.dim in (None, "length")), None)
+    for phrase in ("up", "straight up", "height", "altitude", "to", "of", "high",
+                   "above the ground", "off the ground"):
+        scan.use_phrase(phrase)
+    if target is None:
+        notes.append(f"no height given: taking off to {DEFAULT_TAKEOFF_M:g} m")
+        return RelativeSpec("takeoff", altitude=DEFAULT_TAKEOFF_M)
+    scan.use_quantity(target)
+    return RelativeSpec("takeoff", altitude=_length(target, "take-off height"))
+
+
+def _homing(scan: Scan, notes: list[str]) -> RelativeSpec:
+    for phrase in ("home", "back", "start", "base", "launch", "starting", "original",
+                   "where you started", "where you took off", "point", "points", "to"):
+        scan.use_phrase(phrase)
+    notes.append("returning every drone to where it started")
+    return RelativeSpec("home")
+
+
+def _mirroring(scan: Scan, notes: list[str]) -> RelativeSpec:
+    front = [scan.use_phrase(p) for p in ("front to back", "back to front", "forward and back",
+                                          "front and back", "back and forth")]
+    side = [scan.use_phrase(p) for p in ("left to right", "right to left", "left and right",
+                                         "left right", "sideways")]
+    if any(front) and any(side):
+        raise CommandNotUnderstood("asked to mirror both left-right and front-back")
+    for phrase in ("image", "over", "across", "horizontally"):
+        scan.use_phrase(phrase)
+    axis = "x" if any(front) else "y"
+    notes.append("mirroring " + ("front to back" if axis == "x" else "left to right")
+                 + " through the formation's centre")
+    return RelativeSpec("mirror", axis=axis)
+
+
+_PHASES = {"land": _landing, "takeoff": _takeoff, "home": _homing, "mirror": _mirroring}
+
+
 def _movement(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
     match = find_point(scan)
     if match is not None and match.note is None and action != "hold":
+        scan.use(*match.tokens, *match.used)
         return RelativeSpec("move_to", point=match.point)
     target = _altitude_target(scan)
     if target is not None:
+        scan.use_quantity(target)
+        scan.use(*(i for i, t in enumerate(scan.tokens) if t.text in _TARGET_MARKS))
+        for phrase in _TARGET_WORDS:
+            scan.use_phrase(phrase)
         return RelativeSpec("altitude", altitude=_length(target, "altitude", allow_zero=True))
     if action == "hold":
         return RelativeSpec("hold")
@@ -136,6 +230,9 @@ def _offset(scan: Scan, action: str, notes: list[str]) -> Vector | None:
     directions = _directions(scan)
     for i, vector in directions:
         q = _near_quantity(scan, i, used)
+        scan.use(i, *(k for k in (i + 1,) if scan.word(k) in ("axis", "direction")))
+        if q is not None:
+            scan.use_quantity(q)
         distance = DEFAULT_STEP_M if q is None else _length(q, "distance", signed=True)
         if q is None:
             notes.append(f"no distance given for '{scan.word(i)}': moving {DEFAULT_STEP_M:g} m")
@@ -149,6 +246,8 @@ def _offset(scan: Scan, action: str, notes: list[str]) -> Vector | None:
         distance = DEFAULT_STEP_M if q is None else _length(q, "distance", signed=True)
         if q is None:
             notes.append(f"no distance given: moving {DEFAULT_STEP_M:g} m")
+        else:
+            scan.use_quantity(q)
         total = [distance * c for c in implied]
     return (total[0], total[1], total[2])
 
@@ -158,6 +257,9 @@ def _directions(scan: Scan) -> list[tuple[int, tuple[float, ...]]]:
     for i, tok in enumerate(scan.tokens):
         if tok.text == "back" and scan.word(i + 1) == "to":
             continue  # "go back to the start" names a place, not a direction
+        if tok.text in ("up", "off", "away") and scan.word(i - 1) == "back":
+            scan.use(i)  # "back up 2 m", "back off": a move back
+            continue
         if tok.text in lx.DIRECTIONS:
             out.append((i, tuple(float(c) for c in lx.DIRECTIONS[tok.text])))
         elif tok.text in _AXIS_VECTORS and (scan.word(i - 1) in ("along", "in", "on")
@@ -173,7 +275,8 @@ def _near_quantity(scan: Scan, i: int, used: set[int]) -> Quantity | None:
         j -= 1
     before = scan.quantity_ending(j + 1)
     j = i + 1
-    while scan.word(j) in _DIR_FILLERS or scan.word(j) in ("axis", "direction"):
+    while scan.word(j) in _DIR_FILLERS or scan.word(j) in ("axis", "direction") or (
+            scan.word(j) in ("up", "off", "away") and scan.word(j - 1) == "back"):
         j += 1
     after = scan.quantity_at(j)
     for q in (before, after):
@@ -196,6 +299,8 @@ def _rotation(scan: Scan, notes: list[str]) -> RelativeSpec:
         notes.append("rotating counter-clockwise (seen from above)")
     match = find_point(scan)
     pivot = match.point if match is not None and "origin" in (match.note or "origin") else None
+    if pivot is not None and match is not None:
+        scan.use(*match.tokens, *match.used)
     notes.append("about the vertical axis through "
                  + ("the formation's centre" if pivot is None else "the given point"))
     return RelativeSpec("rotate", angle_deg=angle, point=pivot)
@@ -207,19 +312,22 @@ def _turn_sense(scan: Scan) -> tuple[bool, bool]:
     counter = any(scan.has(p) for p in lx.COUNTER_CLOCKWISE) or "left" in words
     clockwise = "cw" in words or "right" in words or any(
         scan.word(i - 1) not in ("counter", "anti") for i in scan.find("clockwise"))
+    for phrase in (*lx.COUNTER_CLOCKWISE, *lx.CLOCKWISE, "left", "right", "to the left",
+                   "to the right"):
+        scan.use_phrase(phrase)
     return clockwise, counter
 
 
 def _angle(scan: Scan, notes: list[str]) -> float:
     for q in scan.quantities:
-        if q.dim == "angle":
-            return q.value
-        if q.dim == "turn":
-            return q.value * 360.0
+        if q.dim in ("angle", "turn"):
+            scan.use_quantity(q)
+            return q.value * (360.0 if q.dim == "turn" else 1.0)
     if scan.has("turn around") or scan.has("turn round") or scan.has("about face"):
         return 180.0
     bare = next((q for q in scan.quantities if q.bare), None)
     if bare is not None:
+        scan.use_quantity(bare)
         notes.append(f"read the bare {bare.value:g} as degrees")
         return bare.value
     if scan.has("turn left") or scan.has("turn right"):
@@ -249,6 +357,7 @@ def _factor(scan: Scan, grow: bool, shrink: bool, notes: list[str]) -> float:
             raise CommandNotUnderstood(f"cannot scale by a length ({q.value:g} m); give a "
                                        "factor, e.g. 'scale by 2' or 'shrink by 50%'")
         to = scan.word(q.start - 1) == "to"
+        scan.use_quantity(q)
         if q.dim == "percent":
             if to or not (grow or shrink):
                 return q.value
@@ -271,6 +380,7 @@ def _convergence(scan: Scan, notes: list[str]) -> RelativeSpec:
     if match is None:
         notes.append("converging on the swarm's current centroid")
         return RelativeSpec("converge")
+    scan.use(*match.tokens, *match.used)
     if match.note:
         notes.append(match.note)
     return RelativeSpec("converge", point=match.point)

@@ -29,6 +29,13 @@ class Bound:
     quantity: Quantity
     role: str | None
     after_at: bool = False
+    label: tuple[int, ...] = ()
+    """Token indices of the words that gave the role (used along with the quantity)."""
+
+    def use(self, scan: Scan) -> None:
+        """Mark the quantity and its label words as used."""
+        scan.use_quantity(self.quantity)
+        scan.use(*self.label)
 
 
 @dataclass(frozen=True)
@@ -38,6 +45,8 @@ class PointMatch:
     point: Point
     used: frozenset[int]
     note: str | None = None
+    tokens: frozenset[int] = frozenset()
+    """Every token of the point as written: brackets, commas, lead words, numbers."""
 
 
 def find_point(scan: Scan) -> PointMatch | None:
@@ -79,13 +88,27 @@ def _bracketed(scan: Scan) -> PointMatch | None:
         if tok.text in ("(", "["):
             found, end = _number_list(scan, i + 1)
             if len(found) >= 2 and scan.word(end) in (")", "]"):
-                return PointMatch(_point_of(found), frozenset(q.start for q in found))
+                return PointMatch(_point_of(found), frozenset(q.start for q in found),
+                                  tokens=frozenset(range(_lead_start(scan, i), end + 1)))
     return None
+
+
+_LEAD_WORDS = {"centered", "centred", "center", "centre", "at", "around", "about", "on",
+               "to", "the", "point", "location", "coordinates", "position", "over", "its",
+               "with", "a", "an", "of", "centroid", "middle", "spot"}
+
+
+def _lead_start(scan: Scan, i: int) -> int:
+    """Where the words that introduce a point ending before token ``i`` start."""
+    while i > 0 and scan.word(i - 1) in _LEAD_WORDS:
+        i -= 1
+    return i
 
 
 def _axis_values(scan: Scan) -> PointMatch | None:
     point: list[float | None] = [None, None, None]
     used = set()
+    tokens: set[int] = set()
     for i, tok in enumerate(scan.tokens):
         if tok.text not in _AXIS_INDEX:
             continue
@@ -94,9 +117,13 @@ def _axis_values(scan: Scan) -> PointMatch | None:
         if q is not None:
             point[_AXIS_INDEX[tok.text]] = q.value
             used.add(q.start)
+            tokens.update(range(i, q.end))
+            tokens.update(k for k in (i - 1, q.end) if scan.word(k) in (",", "and"))
     if not used:
         return None
-    return PointMatch((point[0], point[1], point[2]), frozenset(used))
+    first = min(tokens)
+    tokens.update(range(_lead_start(scan, first), first))
+    return PointMatch((point[0], point[1], point[2]), frozenset(used), tokens=frozenset(tokens))
 
 
 def _lead_list(scan: Scan) -> PointMatch | None:
@@ -104,9 +131,10 @@ def _lead_list(scan: Scan) -> PointMatch | None:
         for i in scan.find(lead):
             start = i + len(lead.split())
             start += 1 if scan.word(start) in _ARTICLES else 0
-            found, _ = _number_list(scan, start)
+            found, end = _number_list(scan, start)
             if len(found) >= 2:
-                return PointMatch(_point_of(found), frozenset(q.start for q in found))
+                return PointMatch(_point_of(found), frozenset(q.start for q in found),
+                                  tokens=frozenset(range(_lead_start(scan, i), end)))
     return None
 
 
@@ -118,7 +146,8 @@ def _origin(scan: Scan) -> PointMatch | None:
                 continue
             used = frozenset(i + k for k, w in enumerate(words) if w == "#")
             note = f"read '{phrase}' as centred on x = y = 0 (the workspace centre)"
-            return PointMatch((0.0, 0.0, None), used, note)
+            span = frozenset(range(_lead_start(scan, i), i + len(words)))
+            return PointMatch((0.0, 0.0, None), used, note, span)
     return None
 
 
@@ -138,7 +167,7 @@ def find_grid(scan: Scan) -> tuple[list[int], frozenset[int]]:
                 break
             counts.append(nxt)
         if len(counts) >= 2 and q.is_count():
-            return [int(c.value) for c in counts], frozenset(c.start for c in counts)
+            return [int(c.value) for c in counts], frozenset(range(q.start, counts[-1].end))
     return [], frozenset()
 
 
@@ -153,14 +182,19 @@ def bind(scan: Scan, used: frozenset[int]) -> list[Bound]:
     before = {q.start: _prefix(scan, q, inside) for q in pending}
     after = {q.start: _postfix(scan, q, inside) for q in pending}
     counts = {q.start: _count(scan, q) for q in pending}
-    claimed = {after[q.start][1] for q in pending if counts[q.start] is None
+    claimed = {after[q.start][1][-1] for q in pending if counts[q.start] is None
                and before[q.start][0] is None and after[q.start][0] is not None}
     out = []
     for q in pending:
         role, after_at, label = before[q.start]
-        if label in claimed:
-            role = None
-        out.append(Bound(q, counts[q.start] or role or after[q.start][0], after_at))
+        if label and label[-1] in claimed:
+            role, label = None, ()
+        if counts[q.start] is not None:
+            out.append(Bound(q, counts[q.start], after_at, (q.end,)))
+        elif role is not None:
+            out.append(Bound(q, role, after_at, label))
+        else:
+            out.append(Bound(q, after[q.start][0], after_at, after[q.start][1]))
     return out
 
 
@@ -172,23 +206,24 @@ def _count(scan: Scan, q: Quantity) -> str | None:
     return None
 
 
-def _prefix(scan: Scan, q: Quantity, inside: set[int]) -> tuple[str | None, bool, int]:
-    """The label before ``q`` (skipping fillers), whether "at" comes before it, its index."""
+def _prefix(scan: Scan, q: Quantity, inside: set[int]
+            ) -> tuple[str | None, bool, tuple[int, ...]]:
+    """The label before ``q`` (skipping fillers), whether "at" comes before it, its tokens."""
     j = q.start - 1
     while j >= 0 and j not in inside:
         word, pair = scan.word(j), f"{scan.word(j - 1)} {scan.word(j)}"
         if pair == "rows of":
-            return "cols", False, j
+            return "cols", False, (j - 1, j)
         if pair in lx.PREFIX_ROLES:
-            return lx.PREFIX_ROLES[pair], _at_before(scan, j - 2), j
+            return lx.PREFIX_ROLES[pair], _at_before(scan, j - 2), (j - 1, j)
         if word in lx.PREFIX_ROLES:
-            return lx.PREFIX_ROLES[word], _at_before(scan, j - 1), j
+            return lx.PREFIX_ROLES[word], _at_before(scan, j - 1), (j,)
         if word == "at":
-            return None, True, -1
+            return None, True, ()
         if word not in lx.FILLERS:
             break
         j -= 1
-    return None, False, -1
+    return None, False, ()
 
 
 def _at_before(scan: Scan, j: int) -> bool:
@@ -197,16 +232,16 @@ def _at_before(scan: Scan, j: int) -> bool:
     return scan.word(j) == "at"
 
 
-def _postfix(scan: Scan, q: Quantity, inside: set[int]) -> tuple[str | None, int]:
-    """The label after ``q`` ("3 m across", "2 m in radius") and the index of its last word."""
+def _postfix(scan: Scan, q: Quantity, inside: set[int]) -> tuple[str | None, tuple[int, ...]]:
+    """The label after ``q`` ("3 m across", "2 m in radius") and its tokens."""
     j = q.end
     for _ in range(3):
         if j in inside:
             break
         for phrase in _POSTFIX:
             if scan.matches(j, phrase):
-                return lx.POSTFIX_ROLES[phrase], j + len(phrase.split()) - 1
+                return lx.POSTFIX_ROLES[phrase], tuple(range(j, j + len(phrase.split())))
         if scan.word(j) not in ("in", "of", "the"):
             break
         j += 1
-    return None, -2
+    return None, (-2,)

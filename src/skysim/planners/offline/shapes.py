@@ -79,7 +79,8 @@ def parse_shape(scan: Scan, shape: str, word: str) -> tuple[FormationSpec, Shape
     used = _read_centre(scan, draft)
     used |= _read_grid(scan, draft)
     for bound in _ordered(bind(scan, used)):
-        _apply(draft, bound)
+        if _apply(draft, bound):
+            bound.use(scan)
     _check_required(draft)
     plane, axis = _orientation(scan, shape)
     if shape == "cube":
@@ -95,6 +96,7 @@ def _read_centre(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
     draft.center = match.point
     if match.note:
         draft.notes.append(match.note)
+    scan.use(*match.tokens, *match.used)
     return match.used
 
 
@@ -108,6 +110,7 @@ def _read_grid(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
     counts, used = find_grid(scan)
     if not counts:
         return frozenset()
+    scan.use(*used)
     if draft.shape == "grid" and len(counts) == 2:
         draft.set("rows", counts[0])
         draft.set("cols", counts[1])
@@ -115,6 +118,7 @@ def _read_grid(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
                            f"{counts[1]} columns")
     elif draft.shape == "cube" and len(counts) == 3 and len(set(counts)) == 1:
         draft.params["mode"] = "lattice"
+        draft.drones = counts[0] ** 3
         draft.notes.append(f"read '{'x'.join(map(str, counts))}' as a filled cube lattice")
     else:
         said = " by ".join(map(str, counts))
@@ -128,16 +132,21 @@ def _ordered(bounds: list[Bound]) -> list[Bound]:
     return sorted(bounds, key=lambda b: b.role is None)
 
 
-def _apply(draft: ShapeDraft, bound: Bound) -> None:
+def _apply(draft: ShapeDraft, bound: Bound) -> bool:
+    """Use ``bound`` in the draft; False when nothing tells what it measures."""
     q, role = bound.quantity, _resolve(draft, bound)
     if role == "drones":
         draft.drones = _whole(q, "number of drones")
     elif role == "altitude":
+        if draft.altitude is not None and abs(draft.altitude - q.value) > 1e-9:
+            raise CommandNotUnderstood(f"two different altitudes ({draft.altitude:g} m and "
+                                       f"{_said(q)}); give it once")
         draft.altitude = _length(q, "altitude", allow_zero=True)
     elif role is None:
-        _unlabelled(draft, q)
+        return _unlabelled(draft, q)
     else:
         _parameter(draft, role, q)
+    return True
 
 
 def _resolve(draft: ShapeDraft, bound: Bound) -> str | None:
@@ -152,14 +161,15 @@ def _resolve(draft: ShapeDraft, bound: Bound) -> str | None:
     return role
 
 
-def _unlabelled(draft: ShapeDraft, q: Quantity) -> None:
+def _unlabelled(draft: ShapeDraft, q: Quantity) -> bool:
+    """An unlabelled length is the shape's main size, once; False when it cannot be."""
     role = lx.DEFAULT_ROLE[draft.shape]
     key = PARAM_MAP[draft.shape][role][0]
     if q.dim not in (None, "length") or key in draft.params:
-        draft.warnings.append(f"ignored {_said(q)}: could not tell what it measures")
-        return
+        return False
     _parameter(draft, role, q)
     draft.notes.append(f"read the unlabelled {_said(q)} as the {key.replace('_', ' ')}")
+    return True
 
 
 def _parameter(draft: ShapeDraft, role: str, q: Quantity) -> None:
@@ -194,12 +204,16 @@ def _check_required(draft: ShapeDraft) -> None:
 def _orientation(scan: Scan, shape: str) -> tuple[str, str | None]:
     plane, axis = "horizontal", None
     for phrase, value in sorted(lx.PLANES.items(), key=lambda kv: -len(kv[0])):
-        if scan.has(phrase):
+        if scan.use_phrase(phrase):
             plane = value
             break
     for name, (named_plane, normal) in _PLANE_NAMES.items():
-        if scan.has(f"{name} plane"):
-            plane, axis = named_plane, normal
+        for said in (f"{name} plane", f"{name[0]} {name[1]} plane"):
+            if scan.use_phrase(said):
+                if plane == "vertical" and named_plane == "horizontal":
+                    raise CommandNotUnderstood("asked for a vertical figure in the "
+                                               "horizontal x-y plane")
+                plane, axis = named_plane, normal
     axis = _axis_word(scan) or axis
     if shape == "line" and axis is None:
         axis = "z" if plane == "vertical" else _line_heading(scan)
@@ -210,6 +224,7 @@ def _axis_word(scan: Scan) -> str | None:
     for i, tok in enumerate(scan.tokens):
         if tok.text in lx.AXIS_WORDS and (scan.word(i + 1) in ("axis", "direction")
                                           or scan.word(i - 1) in ("along", "to")):
+            scan.use(i, *(k for k in (i + 1,) if scan.word(k) in ("axis", "direction")))
             return lx.AXIS_WORDS[tok.text]
     return None
 
@@ -217,16 +232,17 @@ def _axis_word(scan: Scan) -> str | None:
 def _line_heading(scan: Scan) -> str | None:
     for i, tok in enumerate(scan.tokens):
         if tok.text in _HEADING or (tok.text == "to" and scan.word(i - 1) == "front"):
-            nxt = scan.word(i + 1) if scan.word(i + 1) != "the" else scan.word(i + 2)
-            vector = lx.DIRECTIONS.get(nxt)
+            k = i + 1 if scan.word(i + 1) != "the" else i + 2
+            vector = lx.DIRECTIONS.get(scan.word(k))
             if vector is not None:
+                scan.use(i, k, *(j for j in (i - 1,) if scan.word(j) == "front"))
                 return "xyz"[[abs(c) for c in vector].index(1)]
     return None
 
 
 def _cube_mode(scan: Scan, draft: ShapeDraft) -> None:
     for word, mode in lx.CUBE_MODES.items():
-        if word in scan.words():
+        if scan.use_phrase(word):
             draft.params.setdefault("mode", mode)
             return
 

@@ -1,0 +1,65 @@
+"""Every word accounted for: a plan is returned only when no meaningful word was left over.
+
+Each reader marks the tokens it used on the `Scan` (``scan.use...``). What is left must be
+known filler: politeness, articles, glue words, names for the swarm ("please", "all
+drones", "the", "guys", "now"). Anything else (a number, unit, direction, plane, shape,
+adjective, adverb, unknown word) carries meaning the plan does not reflect, so the planner
+refuses and names it: ``understood a circle of radius 2 m, but not "y z plane"``.
+"""
+
+from __future__ import annotations
+
+from skysim.errors import CommandNotUnderstood
+from skysim.planners.offline.quantities import NUMBER, Scan
+
+FILLER_WORDS = frozenset({
+    # politeness and address
+    "please", "pls", "plz", "kindly", "thanks", "thank", "cheers", "ok", "okay", "hey", "hi",
+    "hello", "alright", "so", "now", "just", "go", "ahead", "guys", "folks",
+    "team", "everyone", "everybody", "people", "lads", "yall",
+    # the swarm itself
+    "all", "drones", "drone", "uavs", "uav", "quadcopters", "quadrotors", "copters",
+    "agents", "swarm", "fleet", "group", "squad", "crazyflies", "units", "robots", "of",
+    "you", "your", "yourselves", "yourself", "we", "us", "let", "i", "want", "would",
+    "like", "need", "can", "could", "will", "shall", "must", "have", "has", "to",
+    # glue
+    "a", "an", "the", "and", "with", "in", "on", "at", "by", "for", "from", "into", "onto",
+    "as", "is", "are", "am", "be", "been", "being", "it", "its", "their", "them", "they",
+    "this", "that", "these", "those", "there", "here", "then", "which", "each", "every",
+    "other", "some", "total", "overall", "about", "around", "roughly", "approximately",
+    "approx", "exactly", "precisely", "nicely", "neatly", "also", "too", "again", "same",
+    "formation", "formations", "shape", "pattern", "configuration", "arrangement", "layout",
+    "figure", "positions", "position", "places", "place", "spots", "spot", "another",
+    "further", "more", "farther", "extra", "whole", "entire", "along", "toward", "towards",
+    "do", "make", "get", "form", "create", "build", "arrange", "organize", "organise",
+    "assume", "become",
+    # punctuation
+    ",", ".", "!", ";", ":", "'", '"', "(", ")", "[", "]", "-", "~", "=", "&", "/", "?",
+})
+"""Words that never change what is flown, wherever they stand."""
+
+
+def unused_spans(scan: Scan) -> list[str]:
+    """Runs of consecutive meaningful tokens the parse did not use, as text."""
+    spans: list[list[str]] = []
+    last = -2
+    for i, tok in enumerate(scan.tokens):
+        if i in scan.used or (tok.text in FILLER_WORDS and tok.value is None):
+            continue
+        word = f"{tok.value:g}" if tok.text == NUMBER else tok.text
+        if i == last + 1 and spans:
+            spans[-1].append(word)
+        else:
+            spans.append([word])
+        last = i
+    return [" ".join(span) for span in spans]
+
+
+def check_coverage(scan: Scan, understood: str) -> None:
+    """Raise `CommandNotUnderstood` naming what was left over; ``understood`` reads back."""
+    left = unused_spans(scan)
+    if not left:
+        return
+    said = ", ".join(f'"{span}"' for span in left[:4])
+    raise CommandNotUnderstood(f"understood {understood}, but not {said}: nothing is flown "
+                               "until every word is understood (rephrase or leave it out)")
