@@ -179,6 +179,8 @@ BENCHMARKS = {
                "separation, arrival, tick time"),
     "planner": ("skysim.bench.planner", "planning latency and tokens per N, per planner and mode"),
     "sim": ("skysim.bench.sim", "real-time factor of each backend per N (quadrotor: MuJoCo)"),
+    "language": ("skysim.bench.language", "commands judged geometrically per category: "
+                 "fly, hold or refuse, per planner"),
 }
 """``skysim bench NAME ...`` runs ``main(argv, prog)`` of the module named here."""
 
