@@ -15,7 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from skysim.cli_llm import add_llm_options, llm_config_from_args
-from skysim.config import MAX_DRONES, Config, PlannerParams, load_config
+from skysim.config import MAX_DRONES, START_MODES, Config, PlannerParams, load_config
 from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
 
 EXAMPLES = """examples:
@@ -88,6 +88,14 @@ def add_swarm_options(parser: argparse.ArgumentParser, out_required: bool = Fals
     parser.add_argument("--seed", type=int, help="random seed (default: 0)")
 
 
+def add_start_option(parser: argparse.ArgumentParser) -> None:
+    """``--start hover|ground``: where the spawn grid starts (``sim.start``)."""
+    parser.add_argument("--start", choices=START_MODES,
+                        help="start layout without --positions: hover (the spawn grid at "
+                             "hover height, default) or ground (the same grid landed at "
+                             "z = 0, motors off)")
+
+
 def config_from_args(args: argparse.Namespace) -> Config:
     """Defaults, then --config, then individual flags."""
     config = load_config(args.config) if args.config else Config()
@@ -99,6 +107,8 @@ def config_from_args(args: argparse.Namespace) -> Config:
             config = replace(config, **{flag: value})
     if getattr(args, "max_time", None) is not None:
         config = replace(config, sim=replace(config.sim, max_time_s=args.max_time))
+    if getattr(args, "start", None) is not None:
+        config = replace(config, sim=replace(config.sim, start=args.start))
     if getattr(args, "timeout", None) is not None:
         config = replace(config, planner=PlannerParams(config.planner.name, args.timeout))
     return llm_config_from_args(config, args).validate()

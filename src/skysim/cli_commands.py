@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from skysim.cli import add_swarm_options, config_from_args, print_json
+from skysim.cli import add_start_option, add_swarm_options, config_from_args, print_json
 from skysim.cli_llm import add_llm_options, llm_config_from_args
 from skysim.config import Config
 from skysim.errors import InvalidInput
@@ -27,6 +27,7 @@ def add_plan(commands: argparse._SubParsersAction) -> None:
                     "on stdout then.")
     parser.add_argument("text", metavar="TEXT", help='e.g. "Form a circle of radius 2 m"')
     add_swarm_options(parser)
+    add_start_option(parser)
     parser.add_argument("--timeout", type=float, metavar="S", help="planner time limit, s")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.set_defaults(handler=handle_plan)
@@ -38,21 +39,21 @@ def handle_plan(args: argparse.Namespace) -> int:
     from skysim.control.worker import submit_plan
     from skysim.guard import check_goals
     from skysim.planners.base import PlanContext
-    from skysim.spawn import spawn_grid
+    from skysim.spawn import start_positions
     from skysim.types import SwarmState
 
     text = _command_text(args.text)
     config = config_from_args(args)
     positions, n = _swarm(args, config, None)
     if positions is None:
-        positions = spawn_grid(n, config.sim, config.geofence, config.seed)
+        positions = start_positions(n, config.sim, config.geofence, config.seed)
     planner, _, _ = load_components(config)
     ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min)
     pending = submit_plan(planner, text, SwarmState.at_rest(positions), ctx,
                           config.planner.timeout_s)
     while (plan := pending.poll()) is None:
         pending.wait(0.05)
-    goals = check_goals(plan.goals, n, config.geofence)
+    goals = check_goals(plan.goals, n, config.geofence, landing=plan.landing)
     if not plan.ordered:
         goals = assigned_goals(positions, goals)
     if args.json:
@@ -76,6 +77,7 @@ def add_run(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("text", metavar="TEXT", nargs="?", help="the command to fly")
     parser.add_argument("--scenario", metavar="FILE", help="TOML file of [[step]] commands")
     add_swarm_options(parser)
+    add_start_option(parser)
     parser.add_argument("--filter", metavar="NAME", help="safety filter: apf (default), none")
     parser.add_argument("--backend", metavar="NAME", help="backend: kinematic (default)")
     parser.add_argument("--max-time", type=float, metavar="S",

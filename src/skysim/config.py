@@ -18,6 +18,8 @@ from skysim.quadrotor_params import QuadrotorParams
 
 MAX_DRONES = 10_000
 """Largest swarm SkySim accepts; anything above is refused with a clear error."""
+START_MODES = ("hover", "ground")
+"""``sim.start``: the spawn grid at hover height, or resting on the ground (z = 0)."""
 
 
 @dataclass(frozen=True)
@@ -93,6 +95,8 @@ class SimParams:
     """Spacing of the spawn grid, m."""
     spawn_jitter_m: float = 0.0
     """Seeded uniform jitter added to the spawn grid, m (0 = exact grid)."""
+    start: str = "hover"
+    """Where the spawn grid starts: one of START_MODES ("ground": landed, z = 0)."""
 
     def validate(self) -> None:
         for name in ("rate_hz", "goal_tolerance_m", "drone_radius_m", "max_time_s",
@@ -100,6 +104,9 @@ class SimParams:
             _positive(f"sim.{name}", getattr(self, name))
         for name in ("settle_time_s", "velocity_lag_s", "spawn_jitter_m"):
             _positive(f"sim.{name}", getattr(self, name), allow_zero=True)
+        if self.start not in START_MODES:
+            raise ConfigError(f"sim.start must be one of {', '.join(START_MODES)}, "
+                              f"got {self.start!r}")
 
     @property
     def dt(self) -> float:

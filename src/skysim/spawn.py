@@ -2,8 +2,9 @@
 
 The grid is near-square and centred on the origin. It fills one horizontal layer up to
 what fits inside the geofence, then stacks further layers one spacing higher, so even a
-thousand drones start inside the fence. Deterministic; an optional seeded jitter breaks
-the perfect symmetry that reactive filters can get stuck on.
+thousand drones start inside the fence. `start_positions` applies ``sim.start``: with
+"ground" the same grid rests on the ground (z = 0), one layer only. Deterministic; an
+optional seeded jitter breaks the perfect symmetry that reactive filters can get stuck on.
 """
 
 from __future__ import annotations
@@ -37,8 +38,7 @@ def spawn_grid(n: int, sim: SimParams | None = None, geofence: Geofence | None =
     sim = sim or SimParams()
     geofence = geofence or Geofence()
     spacing = sim.spawn_spacing_m
-    per_side = 1 + int(min(geofence.x_max - geofence.x_min,
-                           geofence.y_max - geofence.y_min) // spacing)
+    per_side = _per_side(sim, geofence)
     per_layer = min(n, per_side * per_side)
     cols = min(per_side, math.ceil(math.sqrt(per_layer)))
     rows = math.ceil(per_layer / cols)
@@ -54,3 +54,29 @@ def spawn_grid(n: int, sim: SimParams | None = None, geofence: Geofence | None =
         rng = np.random.default_rng(seed)
         points += rng.uniform(-sim.spawn_jitter_m, sim.spawn_jitter_m, size=points.shape)
     return points
+
+
+def start_positions(n: int, sim: SimParams | None = None, geofence: Geofence | None = None,
+                    seed: int = 0) -> np.ndarray:
+    """The start layout of ``sim.start``, (n, 3) m, world: `spawn_grid` at hover height, or
+    for "ground" the same grid landed at z = 0 (jitter in x and y only).
+
+    Raises `InvalidInput` when a ground start needs more than one layer of the grid.
+    """
+    sim = sim or SimParams()
+    geofence = geofence or Geofence()
+    points = spawn_grid(n, sim, geofence, seed)
+    if sim.start == "ground":
+        fits = _per_side(sim, geofence) ** 2
+        if n > fits:
+            raise InvalidInput(f"a ground start fits {fits} drones on one layer of the "
+                               f"{sim.spawn_spacing_m:g} m spawn grid inside the geofence, "
+                               f"got {n}; use --start hover")
+        points[:, 2] = 0.0
+    return points
+
+
+def _per_side(sim: SimParams, geofence: Geofence) -> int:
+    """Drones per side of one spawn-grid layer that fit inside the fence."""
+    return 1 + int(min(geofence.x_max - geofence.x_min,
+                       geofence.y_max - geofence.y_min) // sim.spawn_spacing_m)

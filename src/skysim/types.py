@@ -54,7 +54,8 @@ class Plan:
     latency_s: wall time the planner took, s.
     notes: what the planner assumed or did, in words (shown to the user).
     warnings: things the user should know (spacing below the safety radius, ...).
-    spec: a JSON-able description of what was understood (shape and parameters).
+    spec: a JSON-able description of what was understood (shape and parameters);
+        ``spec["action"]`` names a flight phase ("takeoff", "land") where there is one.
     """
 
     command: str
@@ -70,6 +71,12 @@ class Plan:
     def n(self) -> int:
         """Number of goals."""
         return int(self.goals.shape[0])
+
+    @property
+    def landing(self) -> bool:
+        """True for a landing plan (``spec["action"] == "land"``): its goals may lie on the
+        ground, z = 0, below the geofence floor (see `skysim.guard.check_goals`)."""
+        return self.spec.get("action") == "land"
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able form used by ``skysim plan --json``."""

@@ -123,3 +123,16 @@ def test_step_before_reset_says_what_to_do():
 def test_negative_lag_is_refused():
     with pytest.raises(ValueError, match="velocity_lag_s"):
         KinematicBackend(velocity_lag_s=-0.1)
+
+
+@pytest.mark.parametrize("lag", [0.0, 0.2])
+def test_the_ground_is_solid(lag):
+    backend = KinematicBackend(velocity_lag_s=lag)
+    backend.reset([[0.0, 0.0, 0.1], [1.0, 0.0, 1.0]])
+    for _ in range(40):
+        state = backend.step([[0.2, 0.0, -0.5], [0.0, 0.0, -0.5]], 0.05)
+        assert (state.positions[:, 2] >= 0.0).all()
+    np.testing.assert_allclose(state.positions[0], [0.4, 0.0, 0.0], atol=0.05 if lag else 1e-12)
+    assert state.velocities[0, 2] == 0.0  # resting on it, not sinking
+    state = backend.step([[0.0, 0.0, 0.5], [0.0, 0.0, 0.5]], 0.05)
+    assert (state.positions[:, 2] > 0.0).all()  # and it can climb off it

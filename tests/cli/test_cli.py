@@ -126,3 +126,19 @@ def test_bench_control_prints_json_with_the_contract_keys():
 def test_unknown_benchmark_is_refused_in_one_line(capsys):
     assert exit_code(["bench", "warp-drive"]) == 2
     assert len(capsys.readouterr().err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("command", ["plan", "run"])
+def test_start_ground_reaches_the_config_and_is_documented(command, capsys):
+    from skysim.cli import build_parser, config_from_args
+
+    parser = build_parser()
+    args = parser.parse_args([command, "take off", "--start", "ground"])
+    assert config_from_args(args).sim.start == "ground"
+    assert config_from_args(parser.parse_args([command, "x"])).sim.start == "hover"
+    with pytest.raises(SystemExit) as exit_:
+        parser.parse_args([command, "x", "--start", "air"])
+    assert exit_.value.code == 2
+    with pytest.raises(SystemExit):
+        parser.parse_args([command, "--help"])
+    assert "--start {hover,ground}" in capsys.readouterr().out

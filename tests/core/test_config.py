@@ -72,3 +72,14 @@ def test_registry_lists_valid_names_and_lazy_adapters_fail_clearly():
         registry.create("z")
     with pytest.raises(BackendUnavailable, match="widget 'b' needs skysim_no_such_module"):
         registry.create("b")
+
+
+def test_sim_start_is_hover_or_ground_and_a_wrong_one_is_named(tmp_path):
+    assert Config().sim.start == "hover"
+    path = tmp_path / "c.toml"
+    path.write_text('[sim]\nstart = "ground"\n')
+    assert load_config(path).sim.start == "ground"
+    with pytest.raises(ConfigError, match="sim.start must be one of hover, ground, got 'air'"):
+        config_from_dict({"sim": {"start": "air"}})
+    with pytest.raises(ConfigError, match="sim.start must be str"):
+        config_from_dict({"sim": {"start": 0}})

@@ -39,3 +39,34 @@ def test_rejects_a_wrong_goal_count_and_shape():
         check_goals([[0, 0], [1, 0]], 2, FENCE)
     with pytest.raises(PlanRejected, match="not a list"):
         check_goals([["a", "b", "c"]], 1, FENCE)
+
+
+def test_a_landing_plan_may_put_goals_on_the_ground_and_only_there():
+    goals = [[0, 0, 0.0], [1, 2, 1e-10], [3, 0, 2.0]]
+    accepted = check_goals(goals, 3, FENCE, landing=True)
+    np.testing.assert_array_equal(accepted[:, 2], [0.0, 0.0, 2.0])
+    for z in (0.1, -0.01, 1e-6):  # hovering low or underground is still below the fence
+        with pytest.raises(PlanRejected, match="outside the geofence"):
+            check_goals([[0, 0, 0.0], [1, 0, z]], 2, FENCE, landing=True)
+
+
+def test_other_plans_may_not_go_to_the_ground():
+    with pytest.raises(PlanRejected, match="z = 0.00 m < 0.2 m"):
+        check_goals([[0, 0, 2.0], [1, 0, 0.0]], 2, FENCE)
+
+
+@pytest.mark.parametrize("goal", [[10.5, 0, 0.0], [0, -11, 0.0], [np.nan, 0, 0.0]])
+def test_a_landing_plan_is_still_fenced_in_x_and_y_and_finite(goal):
+    with pytest.raises(PlanRejected):
+        check_goals([[0, 0, 0.0], goal], 2, FENCE, landing=True)
+    with pytest.raises(PlanRejected, match="3 drones"):
+        check_goals([[0, 0, 0.0]] * 2, 3, FENCE, landing=True)
+
+
+def test_plan_landing_reads_the_spec_action():
+    from skysim.types import Plan
+
+    goals = np.zeros((2, 3))
+    assert Plan("land", "offline", goals, ordered=True, spec={"action": "land"}).landing
+    assert not Plan("take off", "offline", goals, spec={"action": "takeoff"}).landing
+    assert not Plan("circle", "offline", goals).landing

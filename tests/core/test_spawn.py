@@ -36,3 +36,20 @@ def test_spawn_is_deterministic_for_a_seed_and_jitter_depends_on_it():
 def test_drone_count_is_checked(n, message):
     with pytest.raises(InvalidInput, match=message):
         check_drone_count(n)
+
+
+def test_a_ground_start_is_the_spawn_grid_at_z_0():
+    from dataclasses import replace
+
+    from skysim.spawn import start_positions
+
+    hover, ground = SimParams(), SimParams(start="ground")
+    np.testing.assert_array_equal(start_positions(10, hover), spawn_grid(10, hover))
+    points = start_positions(10, ground)
+    np.testing.assert_array_equal(points[:, :2], spawn_grid(10)[:, :2])
+    assert (points[:, 2] == 0.0).all()
+    jittered = start_positions(10, replace(ground, spawn_jitter_m=0.05), seed=3)
+    assert (jittered[:, 2] == 0.0).all() and not np.array_equal(jittered, points)
+    assert len(start_positions(441, ground)) == 441  # one full 21 x 21 layer
+    with pytest.raises(InvalidInput, match="a ground start fits 441 drones"):
+        start_positions(442, ground)

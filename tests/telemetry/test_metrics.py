@@ -16,6 +16,7 @@ from skysim.telemetry import (
     min_distance_series,
     speed_series,
 )
+from skysim.telemetry.metrics import landed_mask
 from skysim.types import Event
 
 DT = 0.05
@@ -55,6 +56,7 @@ def test_kd_tree_path_matches_brute_force_for_large_swarms():
 def test_a_pair_dipping_below_contact_counts_once():
     times = np.arange(40) * DT
     positions = np.zeros((40, 3, 3))
+    positions[..., 2] = 1.0  # flying (two landed drones touching are parked, see below)
     positions[:, 1, 0] = 1.0
     positions[10:20, 1, 0] = 0.05  # drones 0 and 1 touch for ten ticks
     positions[:, 2, 1] = 0.11  # drone 2 sits exactly at the contact distance: no collision
@@ -178,3 +180,35 @@ def test_empty_recording_is_refused():
     empty = Recording.from_arrays(np.zeros(0), np.zeros((0, 2, 3)))
     with pytest.raises(InvalidInput, match="empty"):
         compute_metrics(empty)
+
+
+
+def test_landed_drones_are_parked_not_colliding_but_a_flyer_near_them_counts():
+    times = np.arange(40) * DT
+    positions = np.zeros((40, 3, 3))
+    positions[:, 1, 0] = 0.05  # drones 0 and 1 rest on the ground 5 cm apart
+    positions[:, 2] = [5.0, 0.0, 1.0]  # drone 2 flies ...
+    positions[30:, 2] = [0.0, 0.5, 0.5]  # ... and comes to 0.71 m of drone 0
+    rec = Recording.from_arrays(times, positions)
+    landed = landed_mask(rec.positions)
+    assert landed[:, :2].all() and not landed[:, 2].any()
+    assert collision_pairs(rec.positions, 0.11) == {(0, 1)}  # without the landed mask
+    metrics = compute_metrics(rec, SimParams(), ApfParams())
+    assert metrics["collisions"] == 0 and metrics["collision_pairs"] == []
+    assert metrics["d_min_m"] == pytest.approx(np.hypot(0.5, 0.5))
+    assert metrics["below_r_min_s"] == pytest.approx(10 * DT)  # the flyer, not the parked
+
+
+@pytest.mark.parametrize("n", [40, 260])  # all pairs, and the KD-tree path
+def test_landed_pairs_are_left_out_of_d_min_on_both_paths(n):
+    rng = np.random.default_rng(5)
+    positions = rng.uniform((-5, -5, 0.5), (5, 5, 3), size=(3, n, 3))
+    positions[:, :n // 2, 2] = 0.0  # half of them landed ...
+    positions[:, 1, :2] = positions[:, 0, :2] + 0.01  # ... two of those 1 cm apart
+    landed = landed_mask(positions)
+    i, j = np.triu_indices(n, 1)
+    expected = [np.linalg.norm(p[i] - p[j], axis=1)[~(down[i] & down[j])].min()
+                for p, down in zip(positions, landed, strict=True)]
+    np.testing.assert_allclose(min_distance_series(positions, landed), expected)
+    everyone_down = np.zeros_like(landed) | True
+    assert np.isinf(min_distance_series(positions, everyone_down)).all()

@@ -9,7 +9,8 @@ hold) the exact solution is
     p'     = p + cmd dt + (v - cmd) tau a
 
 and with tau = 0 the drone tracks its command perfectly: v' = cmd, p' = p + cmd dt.
-All arrays are world frame (X forward, Y left, Z up), row i = drone i.
+The ground is solid: a drone that would sink below z = 0 stops on it (z = 0, no downward
+velocity). All arrays are world frame (X forward, Y left, Z up), row i = drone i.
 """
 
 from __future__ import annotations
@@ -88,6 +89,7 @@ class KinematicBackend:
             a = -math.expm1(-dt / tau)  # 1 - exp(-dt/tau), accurate for dt << tau
             p += cmd * dt + (self._v - cmd) * (tau * a)
             self._v += (cmd - self._v) * a
+        _stop_on_ground(p, self._v)
         self._time += dt
         return self.state
 
@@ -95,3 +97,12 @@ class KinematicBackend:
         if self._p is None:
             raise RuntimeError("KinematicBackend.reset(positions) must be called before use")
         return self._p
+
+
+def _stop_on_ground(p: np.ndarray, v: np.ndarray) -> None:
+    """In place: drones below the ground, p (N, 3) m, rest on it, z = 0 and no downward
+    velocity in v (N, 3) m/s."""
+    below = p[:, 2] < 0.0
+    if below.any():
+        p[below, 2] = 0.0
+        v[below, 2] = np.maximum(v[below, 2], 0.0)

@@ -24,7 +24,7 @@ from skysim.guard import check_goals
 from skysim.planners.base import PLANNERS, PlanContext, Planner
 from skysim.plugins import load_plugins
 from skysim.safety.base import FILTERS, SafetyFilter
-from skysim.spawn import check_drone_count, spawn_grid
+from skysim.spawn import check_drone_count, start_positions
 from skysim.telemetry.recorder import MemoryRecorder, Recorder
 from skysim.types import Event, Plan, SwarmState, as_points
 
@@ -81,7 +81,7 @@ class Session:
         self.n = check_drone_count(n)
         default_planner, self.safety, self.backend = load_components(config)
         self.planner = planner or default_planner
-        start = (spawn_grid(self.n, config.sim, config.geofence, config.seed)
+        start = (start_positions(self.n, config.sim, config.geofence, config.seed)
                  if positions is None else _start_positions(positions, self.n))
         self.state: SwarmState = self.backend.reset(start)
         self.goals = self.state.positions.copy()
@@ -148,7 +148,8 @@ class Session:
         self.emit("command", text, command=text)
         try:
             plan = self._await_plan(text)
-            goals = check_goals(plan.goals, self.n, self.config.geofence)
+            goals = check_goals(plan.goals, self.n, self.config.geofence,
+                                landing=plan.landing)
         except SkySimError as error:
             kind = "plan_rejected" if isinstance(error, PlanRejected) else "plan_failed"
             outcome = "rejected" if kind == "plan_rejected" else "failed"

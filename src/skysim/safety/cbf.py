@@ -32,7 +32,10 @@ x_k+ - lower_k >= (1 - gamma_f)(x_k - lower_k) and the same for the upper face, 
 
     -gamma_f (x_k - lower_k) / dt <= u_k <= gamma_f (upper_k - x_k) / dt,       (2)
 
-intersected with |u_k| <= v_max. Speed limit: |u_i| <= v_max (3).
+intersected with |u_k| <= v_max (`skysim.safety.fence_box`). A face a drone is already
+beyond bounds it at 0 ("no further out"), so a drone resting on the ground below z_min may
+stay or climb; a drone whose goal is below z_min (a landing) has the ground z = 0 as its
+floor instead of z_min. Speed limit: |u_i| <= v_max (3).
 
 Solvers (`skysim.safety.cbf_solvers`):
 - decentralised (any N, the default above ``cbf.osqp_max_drones``): row (1) is shared
@@ -82,6 +85,7 @@ from skysim.safety.apf import attraction, candidate_pairs, check_inputs, row_nor
 from skysim.safety.base import FILTERS
 from skysim.safety.cbf_solvers import solve_decentralised, solve_osqp
 from skysim.safety.deadlock import DeadlockResolver
+from skysim.safety.fence_box import fence_box, landing_floor
 from skysim.safety.route_builder import RouteBuilder, start_routes
 from skysim.safety.routes import RoutePlan
 from skysim.types import FilterResult, SwarmState
@@ -111,8 +115,9 @@ def min_sensing_radius(r_safe: float, v_max: float, dt: float, gamma: float) -> 
 
 
 def barrier_problem(p: np.ndarray, dt: float, apf: ApfParams, cbf: CbfParams,
-                    fence: Geofence) -> CbfProblem:
-    """Rows (1) and box (2) for positions p (N, 3) m at period dt s."""
+                    fence: Geofence, floor: np.ndarray | None = None) -> CbfProblem:
+    """Rows (1) and box (2) for positions p (N, 3) m at period dt s; floor: (N,) m, each
+    drone's lower z face (default z_min; the ground for landing drones)."""
     r_safe = apf.r_min + cbf.margin_m
     i, j = candidate_pairs(p, cbf.sensing_radius_m)
     diff = p[i] - p[j]
@@ -122,10 +127,7 @@ def barrier_problem(p: np.ndarray, dt: float, apf: ApfParams, cbf: CbfParams,
     d_safe = np.where(coincident, 1.0, d)
     b = np.maximum(cbf.gamma * (d - r_safe) / dt, -apf.v_max)
     binding = b < 2.0 * apf.v_max
-    lower, upper = np.asarray(fence.lower), np.asarray(fence.upper)
-    g = cbf.geofence_gamma / dt
-    hi = np.minimum(apf.v_max, g * (upper - p))
-    lo = np.minimum(np.maximum(-apf.v_max, -g * (p - lower)), hi)
+    lo, hi = fence_box(p, dt, apf.v_max, cbf.geofence_gamma, fence, floor)
     return CbfProblem(i[binding], j[binding], (diff / d_safe[:, None])[binding], b[binding],
                       lo, hi)
 
@@ -152,14 +154,15 @@ def split_rows(problem: CbfProblem, nominal: np.ndarray | None = None
 
 
 def cbf_velocities(positions: Any, nominal: Any, dt: float, apf: ApfParams,
-                   cbf: CbfParams, fence: Geofence, solver: str = "decentralised"
-                   ) -> tuple[np.ndarray, dict[str, Any]]:
+                   cbf: CbfParams, fence: Geofence, solver: str = "decentralised",
+                   floor: np.ndarray | None = None) -> tuple[np.ndarray, dict[str, Any]]:
     """The filter's maths: safe velocities (N, 3) m/s closest to ``nominal`` (N, 3) m/s.
 
-    positions: (N, 3) m, world; solver: "decentralised" or "osqp". Returns (u, info).
+    positions: (N, 3) m, world; solver: "decentralised" or "osqp"; floor: (N,) m, as in
+    `barrier_problem`. Returns (u, info).
     """
     p, u0 = check_inputs(positions, nominal)
-    problem = barrier_problem(p, dt, apf, cbf, fence)
+    problem = barrier_problem(p, dt, apf, cbf, fence, floor)
     u: np.ndarray | None = None
     info: dict[str, Any] = {"solver": solver, "solver_failed": False}
     owner, a, c = split_rows(problem, u0)
@@ -232,7 +235,7 @@ class CbfFilter:
         on_route = self._route(p, g, nominal, dt)
         biased = self.deadlock.bias(p, g, nominal) if self.cbf.deadlock else nominal
         u, info = cbf_velocities(p, biased, dt, self.apf, self.cbf, self.fence,
-                                 self.solver_for(p.shape[0]))
+                                 self.solver_for(p.shape[0]), landing_floor(g, self.fence))
         change = row_norms(u - nominal)
         if self.cbf.deadlock:
             info.update(self.deadlock.update(p, g, nominal, u, dt,

@@ -2,10 +2,15 @@
 
 Pure functions over a `Recording`'s arrays. Definitions (all SI, world frame):
 
-- d_min(t): the smallest centre-to-centre distance between any two drones at tick t, m.
+- landed: a drone at z <= LANDED_HEIGHT_M is on the ground (started there, or landed).
+  The ground is no fence violation (no metric judges the fence: the guard and the filters
+  keep it), and a pair of two landed drones is parked, not flying: it enters neither
+  d_min, nor collisions, nor below_r_min_s.
+- d_min(t): the smallest centre-to-centre distance at tick t between two drones of which
+  at least one is airborne, m.
 - speed: |v| of each drone at each tick, m/s (from the recorded state velocities).
-- collision: a pair whose centre distance ever fell strictly below ``distance``
-  (2 x drone radius = 0.11 m by default); each pair counts once per run.
+- collision: a pair (not both landed) whose centre distance ever fell strictly below
+  ``distance`` (2 x drone radius = 0.11 m by default); each pair counts once per run.
 - segment: the span from one plan event ("plan_applied", "plan_rejected", "plan_failed")
   to the next plan event (or the end of the recording).
 - convergence: every drone is within ``tolerance`` (<=) of the goal in force at that tick
@@ -28,15 +33,24 @@ from skysim.types import Event
 
 PLAN_EVENTS = ("plan_applied", "plan_rejected", "plan_failed")
 """Event kinds that start a segment."""
+LANDED_HEIGHT_M = 0.02
+"""A drone whose centre is at or below this height is on the ground, m."""
 
 _PAIRWISE_MAX_N = 200  # above this a KD-tree per tick beats all-pairs differences
 _CHUNK_ELEMENTS = 4_000_000  # bound on the (ticks, pairs, 3) temporary
 _LISTED_PAIRS = 50  # metrics.json lists at most this many colliding pairs
 
 
-def min_distance_series(positions: np.ndarray) -> np.ndarray:
+def landed_mask(positions: np.ndarray) -> np.ndarray:
+    """positions: (T, N, 3) m. Returns (T, N) bool, drones on the ground (z <= 0.02 m)."""
+    return np.asarray(positions)[..., 2] <= LANDED_HEIGHT_M
+
+
+def min_distance_series(positions: np.ndarray, landed: np.ndarray | None = None
+                        ) -> np.ndarray:
     """positions: (T, N, 3) m. Returns (T,) m, the minimum inter-agent distance per tick
-    (inf where N < 2)."""
+    (inf where N < 2). landed: (T, N) bool, if given: pairs of two landed drones are left
+    out (inf where no other pair is left)."""
     positions = np.asarray(positions, dtype=np.float64)
     ticks, n = positions.shape[:2]
     if n < 2:
@@ -48,10 +62,29 @@ def min_distance_series(positions: np.ndarray) -> np.ndarray:
         for start in range(0, ticks, step):
             chunk = positions[start:start + step]
             diff = chunk[:, i] - chunk[:, j]
-            out[start:start + step] = np.sqrt(np.einsum("tpk,tpk->tp", diff, diff).min(axis=1))
+            squared = np.einsum("tpk,tpk->tp", diff, diff)
+            if landed is not None:
+                parked = landed[start:start + step]
+                squared[parked[:, i] & parked[:, j]] = math.inf
+            out[start:start + step] = np.sqrt(squared.min(axis=1))
         return out
-    # k=2: the nearest neighbour other than the point itself.
-    return np.array([cKDTree(p).query(p, k=2)[0][:, 1].min() for p in positions])
+    if landed is None:  # k=2: the nearest neighbour other than the point itself.
+        return np.array([cKDTree(p).query(p, k=2)[0][:, 1].min() for p in positions])
+    return np.array([_airborne_min_distance(p, down) for p, down in zip(positions, landed,
+                                                                         strict=True)])
+
+
+def _airborne_min_distance(p: np.ndarray, landed: np.ndarray) -> float:
+    """Smallest distance, m, between drones p (N, 3) m of which one at least is airborne
+    (landed: (N,) bool): among the airborne, and from each landed one to the airborne."""
+    air = p[~landed]
+    if len(air) == 0:
+        return math.inf
+    tree = cKDTree(air)
+    best = tree.query(air, k=2)[0][:, 1].min() if len(air) > 1 else math.inf
+    if landed.any():
+        best = min(best, tree.query(p[landed], k=1)[0].min())
+    return float(best)
 
 
 def intervention_series(recording: Recording, apf: ApfParams | None = None) -> np.ndarray:
@@ -75,19 +108,25 @@ def speed_series(velocities: np.ndarray) -> np.ndarray:
 
 
 def collision_pairs(positions: np.ndarray, distance: float,
-                    min_distances: np.ndarray | None = None) -> set[tuple[int, int]]:
+                    min_distances: np.ndarray | None = None,
+                    landed: np.ndarray | None = None) -> set[tuple[int, int]]:
     """positions: (T, N, 3) m; distance: m. Returns every pair (i, j), i < j, whose centre
-    distance was strictly below ``distance`` at some tick. ``min_distances`` (T,) m is
-    `min_distance_series(positions)` if already known (only ticks below are searched)."""
+    distance was strictly below ``distance`` at some tick, leaving out pairs of two landed
+    drones where landed (T, N) bool is given. ``min_distances`` (T,) m is
+    `min_distance_series(positions, landed)` if already known (only ticks below are
+    searched)."""
     positions = np.asarray(positions, dtype=np.float64)
     if positions.shape[1] < 2:
         return set()
-    d_min = min_distance_series(positions) if min_distances is None else min_distances
+    d_min = (min_distance_series(positions, landed) if min_distances is None
+             else min_distances)
     pairs: set[tuple[int, int]] = set()
     for tick in np.flatnonzero(d_min < distance):
         p = positions[tick]
         found = cKDTree(p).query_pairs(distance, output_type="ndarray")
         close = np.linalg.norm(p[found[:, 0]] - p[found[:, 1]], axis=1) < distance
+        if landed is not None:
+            close &= ~(landed[tick, found[:, 0]] & landed[tick, found[:, 1]])
         pairs.update((int(a), int(b)) for a, b in found[close])
     return pairs
 
@@ -123,11 +162,12 @@ def compute_metrics(recording: Recording, sim: SimParams | None = None,
                     apf: ApfParams | None = None) -> dict[str, Any]:
     """JSON-able metrics of a run (NaN/inf become None); sim/apf default to the paper's.
 
-    Keys: drones, ticks, duration_s, rate_hz; d_min_m, d_min_time_s (whole run; None for
-    N=1); v_peak_mps (max speed of any drone), v_mean_peak_mps (max over time of the
-    swarm's mean speed); collisions (count of distinct pairs below
-    sim.collision_distance_m) and collision_pairs (the first 50, as [i, j]); below_r_min_s
-    (time some pair was below apf.r_min: those ticks times their period); active_fraction
+    Keys: drones, ticks, duration_s, rate_hz; d_min_m, d_min_time_s (whole run, pairs of
+    two landed drones left out; None for N=1 or no such pair); v_peak_mps (max speed of
+    any drone), v_mean_peak_mps (max over time of the swarm's mean speed); collisions
+    (count of distinct pairs below sim.collision_distance_m, not both landed) and
+    collision_pairs (the first 50, as [i, j]); below_r_min_s (time some pair, not both
+    landed, was below apf.r_min: those ticks times their period); active_fraction
     (share of drone-ticks the filter changed); intervention_mps {mean, p50, p99, max} of
     `intervention_series` over drone-ticks; final_error_m {max, mean} distance to goals
     at the last tick, m; filter_ms {p50, p99, max}; planner_latency_s (the last plan event
@@ -142,9 +182,10 @@ def compute_metrics(recording: Recording, sim: SimParams | None = None,
     if recording.ticks == 0:
         raise InvalidInput("cannot compute metrics of an empty recording (no ticks)")
     times = recording.times
-    d_min = min_distance_series(recording.positions)
+    landed = landed_mask(recording.positions)
+    d_min = min_distance_series(recording.positions, landed)
     speeds = speed_series(recording.velocities)
-    pairs = collision_pairs(recording.positions, sim.collision_distance_m, d_min)
+    pairs = collision_pairs(recording.positions, sim.collision_distance_m, d_min, landed)
     segments = segment_metrics(recording, sim.goal_tolerance_m, d_min, speeds)
     worst = int(np.argmin(d_min))
     latencies = [float(e.data["latency_s"]) for e in plan_events(recording.events)

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from skysim.errors import BackendUnavailable
-from skysim.telemetry.metrics import min_distance_series, speed_series
+from skysim.telemetry.metrics import landed_mask, min_distance_series, speed_series
 from skysim.telemetry.recorder import Recording
 from skysim.types import Event
 
@@ -67,7 +67,7 @@ def plot_distances(recording: Recording, d_min: np.ndarray | Mapping[str, Any] |
     d_min: the (T,) m series, or None / a metrics dict to compute it from the recording.
     """
     series = (np.asarray(d_min, dtype=np.float64) if isinstance(d_min, np.ndarray)
-              else min_distance_series(recording.positions))
+              else min_distance_series(recording.positions, landed_mask(recording.positions)))
     fig = _figure((7.0, 3.8))
     ax = fig.add_subplot()
     times = recording.times

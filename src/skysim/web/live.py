@@ -141,7 +141,7 @@ class LiveSession:
         record.take_plan(plan)
         s = self.session
         try:
-            goals = check_goals(plan.goals, s.n, self.config.geofence)
+            goals = check_goals(plan.goals, s.n, self.config.geofence, landing=plan.landing)
         except PlanRejected as error:
             self._refuse(record, error)
             return
