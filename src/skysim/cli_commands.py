@@ -112,10 +112,12 @@ def handle_run(args: argparse.Namespace) -> int:
                             progress=say if len(scenario.steps) > 1 else None,
                             heartbeat=lambda line: print(line, file=sys.stderr))
     metrics = result.metrics
-    safety = (f"d_min {_metres(metrics['d_min_m'])} · v_peak {metrics['v_peak_mps']:.2f} m/s"
-              f" · collisions {metrics['collisions']}")
+    safety = (f"d_min {_metres(metrics['d_min_m'], n)} · v_peak "
+              f"{metrics['v_peak_mps']:.2f} m/s · collisions {metrics['collisions']}")
     if "contacts" in metrics:  # engine-detected (the quadrotor backend)
         safety += f" · contacts {metrics['contacts']['drone_drone']} (MuJoCo)"
+    if metrics.get("motors_off"):  # the quadrotor backend: drones resting on the ground
+        safety += f" · landed {len(metrics['motors_off'])}/{n} (motors off)"
     interrupted = any(event.kind == "interrupted" for event in result.recording.events)
     last = result.outcomes[-1] if result.outcomes else None
     if interrupted or last is None:
@@ -206,8 +208,10 @@ def handle_bench(args: argparse.Namespace) -> int:
     return int(module.main(args.options, prog=f"skysim bench {args.name}") or 0)
 
 
-def _metres(value: float | None) -> str:
-    return "n/a (one drone)" if value is None else f"{value:.2f} m"
+def _metres(value: float | None, n: int) -> str:
+    if value is None:  # no pair, or every pair parked on the ground all along
+        return "n/a (one drone)" if n == 1 else "n/a (all on the ground)"
+    return f"{value:.2f} m"
 
 
 def _command_text(text: str | None) -> str:

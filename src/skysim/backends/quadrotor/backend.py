@@ -6,7 +6,9 @@ commands, and every physics_hz / velocity_loop_hz steps the velocity loop sets a
 attitude and thrust target (see `controller`; the hot loop runs its fused forms,
 `FusedCascade` and `FusedVelocityLoop`, the same laws in fewer numpy calls). Contacts found
 by the engine are counted per physics step. The state returned is the odometry the filter
-sees: with disturbances on it is noisy and late; `true_state` is the engine's.
+sees: with disturbances on it is noisy and late; `true_state` is the engine's. Drones may
+rest on the ground with their motors off (`motors_on`): those starting at z = 0, and those
+that land; `landing` decides each tick when motors stop and start again.
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from skysim.backends.quadrotor import controller as ctl
 from skysim.backends.quadrotor import disturbances as dist
 from skysim.backends.quadrotor.airframe import load_airframe
 from skysim.backends.quadrotor.contacts import ContactCounter
+from skysim.backends.quadrotor.landing import LANDED_HEIGHT_M, TOUCHDOWN_HEIGHT_M, landing_phase
 from skysim.backends.quadrotor.model import Box, swarm_xml
 from skysim.config import Config
 from skysim.errors import InvalidInput
@@ -54,11 +57,16 @@ class QuadrotorBackend:
         return self._time
 
     def reset(self, positions: Any) -> SwarmState:
-        """Build the model with drones hovering at positions (N, 3) m, world; time = 0."""
+        """Build the model with drones at rest at positions (N, 3) m, world; time = 0.
+        Drones within LANDED_HEIGHT_M of the ground rest on it, motors off; the others
+        hover, motors spun up."""
         p = np.array(positions, dtype=np.float64)
         if p.ndim != 2 or p.shape[1] != 3 or p.shape[0] == 0 or not np.isfinite(p).all():
             raise InvalidInput(f"positions must be finite with shape (N, 3), N >= 1, "
                                f"got {p.shape}")
+        if (p[:, 2] < 0.0).any():
+            raise InvalidInput(f"positions must be at or above the ground (z >= 0 m), got "
+                               f"z = {p[:, 2].min():g} m")
         n, hz = len(p), self.params.physics_hz
         self._model = mujoco.MjModel.from_xml_string(swarm_xml(self.frame, p, hz,
                                                                    self.obstacles))
@@ -66,7 +74,9 @@ class QuadrotorBackend:
         self._rng = np.random.default_rng(self.params.seed)
         mujoco.mj_forward(self._model, self._data)
         self._views(n)
-        motor_rows = np.full((n, 4), self.frame.weight_n / 4.0)  # spun up to hover, N
+        self._on = p[:, 2] > LANDED_HEIGHT_M
+        motor_rows = np.zeros((n, 4))
+        motor_rows[self._on] = self.frame.weight_n / 4.0  # spun up to hover, N
         self._motors = motor_rows.T  # (4, N) view, as the controller's layout
         gain_rows = (dist.thrust_gains(n, self.params.thrust_mismatch, self._rng)
                      if self.params.thrust_mismatch else None)
@@ -81,7 +91,11 @@ class QuadrotorBackend:
         self._gust = np.zeros((3, n))
         self._wind = np.asarray(self.params.wind_mps, dtype=np.float64).reshape(3, 1)
         self._thrust = np.full(n, self.frame.weight_n)
-        self.contacts = ContactCounter(self._model.geom_bodyid - 1)
+        self._cascade.set_motors(self._on)
+        self.contacts = ContactCounter(self._model.geom_bodyid - 1,
+                                       self._model.geom("ground").id)
+        self.contacts.set_ground_ok(~self._on)
+        self._near_ground = True  # until a tick finds every drone flying high enough
         lag = round(self.params.odometry_latency_s * self.config.sim.rate_hz)
         self._history: deque[SwarmState] = deque(maxlen=lag + 1)
         return self._observe()
@@ -93,7 +107,8 @@ class QuadrotorBackend:
             self._gust = dist.gust_step(self._gust, dt, self.params.gust_time_s,
                                         self.params.gust_std_mps, self._rng)
         self._time += dt
-        self._advance(cmd, round(self._time * self.params.physics_hz) - self._steps)
+        self._advance(self._landing(cmd),
+                      round(self._time * self.params.physics_hz) - self._steps)
         return self._observe()
 
     # --- what else a user may read ----------------------------------------------------
@@ -102,6 +117,12 @@ class QuadrotorBackend:
         """The engine's state (no noise, no latency): positions, velocities (N, 3), world."""
         return SwarmState(self._qpos_rows[:, :3].copy(), self._qvel_rows[:, :3].copy(),
                           self._time)
+
+    @property
+    def motors_on(self) -> np.ndarray:
+        """(N,) bool: True where drone i's motors run; False while it rests on the ground
+        (started there, or landed) until it is commanded up."""
+        return self._on.copy()
 
     @property
     def rotations(self) -> np.ndarray:
@@ -131,7 +152,8 @@ class QuadrotorBackend:
                     "tilt_max_deg": self.tables.gains.tilt_max_deg,
                     "disturbances": {k: getattr(p, k) for k in _DISTURBANCES},
                     "rejected_commands": self.rejected_commands},
-                "contacts": self.contacts.summary()}
+                "contacts": self.contacts.summary(),
+                "motors_off": np.flatnonzero(~self._on).tolist()}
 
     # --- internals -------------------------------------------------------------------
     def _views(self, n: int) -> None:
@@ -163,6 +185,25 @@ class QuadrotorBackend:
         cmd[bad] = self._cmd[bad]  # a missed or bad command: keep flying the last one
         self._cmd = cmd
         return cmd
+
+    def _landing(self, cmd: np.ndarray) -> np.ndarray:
+        """Stop and start motors for this tick (see `landing`); the command to fly (N, 3)."""
+        z = self._qpos_rows[:, 2]
+        if self._on.all() and z.min() > TOUCHDOWN_HEIGHT_M:  # all flying: nothing to decide
+            if self._near_ground:
+                self.contacts.set_ground_ok(np.zeros(len(z), dtype=bool))
+                self._near_ground = False
+            return cmd
+        self._near_ground = True
+        v = self._qvel_rows[:, :3]
+        phase = landing_phase(self._on, z, np.sqrt(np.einsum("nk,nk->n", v, v)), cmd)
+        if (phase.motors_on != self._on).any():
+            self._on = phase.motors_on
+            self._cascade.set_motors(self._on)
+        if not self._on.all():
+            self._velocity.integral[:, ~self._on] = 0.0  # no wind-up while resting
+        self.contacts.set_ground_ok(phase.ground_ok)
+        return phase.command
 
     def _advance(self, cmd: np.ndarray, steps: int) -> None:
         model, data, every = self._model, self._data, self._every

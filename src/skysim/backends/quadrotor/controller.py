@@ -230,7 +230,9 @@ class FusedCascade:
     downwash as [force N, world; 0 torque]: the free joint's linear generalized force is
     the world force at the body origin, here the centre of mass, and is much cheaper than
     MuJoCo's ``xfrc_applied``).
-    `set_bias` takes `motor_bias`'s (4, N) output; ``step()`` runs one physics step's loops.
+    `set_bias` takes `motor_bias`'s (4, N) output; `set_motors` stops and restarts motors
+    (a stopped motor produces no thrust and spins up again through the lag); ``step()``
+    runs one physics step's loops.
     """
 
     def __init__(self, tables: Tables, rotations: np.ndarray, joint_velocity: np.ndarray,
@@ -253,6 +255,8 @@ class FusedCascade:
         scale_z = scale[:, :3]
         dot, subtract, multiply, add = np.dot, np.subtract, np.multiply, np.add
         maximum, minimum, copyto = np.maximum, np.minimum, np.copyto
+        self._gate: list[np.ndarray | None] = [None]  # (N, 1) 1.0 / 0.0 while a motor is off
+        gate = self._gate
 
         def step() -> None:
             dot(rotations, k_att, out=out)
@@ -263,6 +267,8 @@ class FusedCascade:
             minimum(out, hi, out=out)
             multiply(thrust, keep, out=thrust)
             add(thrust, out, out=thrust)
+            if gate[0] is not None:
+                multiply(thrust, gate[0], out=thrust)
             if gains is not None:
                 multiply(thrust, gains, out=produced)
             copyto(scale_z, body_z)
@@ -276,6 +282,11 @@ class FusedCascade:
     def set_bias(self, bias: np.ndarray) -> None:
         """Hold ``bias`` (4, N) N (see `motor_bias`) until the next call."""
         np.multiply(bias.T, self.alpha, out=self.bias)
+
+    def set_motors(self, on: np.ndarray) -> None:
+        """Run the motors of drones where on (N,) bool is True; the others produce 0 N."""
+        on = np.asarray(on, dtype=bool)
+        self._gate[0] = None if on.all() else on[:, None].astype(np.float64)
 
 
 class FusedVelocityLoop:

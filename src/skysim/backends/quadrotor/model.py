@@ -6,7 +6,9 @@ form, the cheapest pair MuJoCo has). Nothing else: even four rotor sites per dro
 20 % of a step at N = 300 (measured 214 against 173 us), as MuJoCo places every site every
 step. Parent-child contact filtering is off: every drone is a child of the world, which
 that filter never applies to, so it only cost its test (8 % of a step at N = 300).
-Body i + 1 is drone i; the world body holds the ground plane and any static boxes.
+Body i + 1 is drone i; the world body holds the ground plane and any static boxes. The
+ground plane lies one collision radius below z = 0, so a drone resting on it has its centre
+at z = 0: ground level, as everywhere else in SkySim (landing goals, the kinematic backend).
 
 The motors are not MuJoCo actuators: a site actuator needs a site Jacobian every step,
 which MuJoCo fills densely over all 6 N degrees of freedom, so 4 N of them cost O(N^2) per
@@ -47,7 +49,8 @@ def swarm_xml(frame: Airframe, positions: np.ndarray, physics_hz: float,
           solref="0.005 1"/>
   </default>
   <worldbody>
-    <geom name="ground" type="plane" size="0 0 1" rgba=".3 .35 .3 1"/>
+    <geom name="ground" type="plane" pos="0 0 {-frame.collision_radius_m:.9g}" size="0 0 1"
+          rgba=".3 .35 .3 1"/>
     <light pos="0 0 8" dir="0 0 -1" directional="true"/>
 {boxes}
 {body}
