@@ -20,6 +20,18 @@ class CommandNotUnderstood(SkySimError):
     """The planner could not turn the text into a formation; the message says what it did get."""
 
 
+class NotFlown(CommandNotUnderstood):
+    """The text is not an order to fly now: a negation, a condition or a question.
+
+    kind: "negation", "condition" or "question"; word: the word that made it so.
+    """
+
+    def __init__(self, message: str, kind: str = "negation", word: str = "") -> None:
+        super().__init__(message)
+        self.kind = kind
+        self.word = word
+
+
 class PlanRejected(SkySimError):
     """A plan was understood but is unsafe (outside the geofence, non-finite, wrong count)."""
 

@@ -45,6 +45,25 @@ class SwarmState:
 
 
 @dataclass(frozen=True)
+class PlanStep:
+    """One step of a command of several ("take off, then form a circle, then land").
+
+    goals: (N, 3) m, world, in drone order (each step starts from the previous one's goals).
+    """
+
+    command: str
+    goals: np.ndarray
+    notes: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = ()
+    spec: dict[str, Any] = field(default_factory=dict)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-able form: command, goals, notes, warnings, spec."""
+        return {"command": self.command, "goals": np.round(self.goals, 6).tolist(),
+                "notes": list(self.notes), "warnings": list(self.warnings), "spec": self.spec}
+
+
+@dataclass(frozen=True)
 class Plan:
     """Goal positions for every drone, produced by a planner from one command.
 
@@ -56,6 +75,7 @@ class Plan:
     warnings: things the user should know (spacing below the safety radius, ...).
     spec: a JSON-able description of what was understood (shape and parameters);
         ``spec["action"]`` names a flight phase ("takeoff", "land") where there is one.
+    steps: for a command of several steps, each step in order; ``goals`` is the last one's.
     """
 
     command: str
@@ -66,6 +86,7 @@ class Plan:
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
     spec: dict[str, Any] = field(default_factory=dict)
+    steps: tuple[PlanStep, ...] = ()
 
     @property
     def n(self) -> int:
@@ -90,6 +111,7 @@ class Plan:
             "notes": list(self.notes),
             "warnings": list(self.warnings),
             "spec": self.spec,
+            **({"steps": [step.to_dict() for step in self.steps]} if self.steps else {}),
         }
 
 

@@ -96,8 +96,8 @@ def test_transform_and_points_programs():
 
 @pytest.mark.parametrize("program, why", [
     ({"shape": "circle"}, "kind must be"),
-    ({"kind": "shape", "shape": "heart"}, "shape"),
-    ({"kind": "shape", "shape": "circle", "params": {"size": 2}}, "params"),
+    ({"kind": "shape", "shape": "dodecahedron"}, "shape"),
+    ({"kind": "shape", "shape": "circle", "params": {"wobble": 2}}, "params"),
     ({"kind": "shape", "shape": "circle", "altitude": "high"}, "altitude"),
     ({"kind": "transform", "action": "teleport"}, "action"),
     ({"kind": "shape", "shape": "circle", "params": {"radius": float("inf")}}, "finite"),

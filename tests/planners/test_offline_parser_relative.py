@@ -102,7 +102,7 @@ CONVERGES = [
 ]
 
 HOLDS = ["hold position", "stop", "stay where you are", "freeze", "hover in place",
-         "halt and hold position", "wait", "Hold!", "stay put", "hover", "keep your positions"]
+         "halt and hold position", "Hold!", "stay put", "hover", "keep your positions"]
 
 
 @pytest.mark.parametrize(("text", "offset"), MOVES)

@@ -51,6 +51,10 @@ def test_registered_under_offline():
 @pytest.mark.parametrize("n", [3, 10, 30])
 @pytest.mark.parametrize("command", PAPER_SHAPES + PAPER_RELATIVE)
 def test_paper_commands_give_n_goals(command, n):
+    if "5x6" in command and n != 30:
+        with pytest.raises(PlanRejected, match=f"30 places but the swarm has {n} drones"):
+            OfflinePlanner().plan(command, spawn(n), CTX)
+        return
     result = OfflinePlanner().plan(command, spawn(n), CTX)
     assert result.goals.shape == (n, 3)
     assert np.isfinite(result.goals).all()
@@ -83,9 +87,10 @@ def test_notes_come_from_parser_and_geometry():
     assert any("assumed" in n for n in notes)  # geometry
 
 
-def test_drone_count_mismatch_is_a_warning():
-    warnings = OfflinePlanner().plan("form a circle with 12 drones", spawn(10), CTX).warnings
-    assert any("12 drones" in w for w in warnings)
+def test_drone_count_mismatch_is_refused():
+    with pytest.raises(PlanRejected, match="asks for 12 drones but the swarm has 10"):
+        OfflinePlanner().plan("form a circle with 12 drones", spawn(10), CTX)
+    assert OfflinePlanner().plan("form a circle with 10 drones", spawn(10), CTX).n == 10
 
 
 def test_move_forward():
@@ -168,7 +173,7 @@ def test_10000_drones():
 
 
 @pytest.mark.parametrize("command", ["make me a sandwich", "", "   ", "asdf qwer",
-                                     "form a dodecahedron of love", "42", "land"])
+                                     "form a dodecahedron of love", "42", "go north"])
 def test_nonsense_is_refused_with_examples(command):
     with pytest.raises(CommandNotUnderstood) as error:
         OfflinePlanner().plan(command, spawn(3), CTX)

@@ -51,7 +51,7 @@ def test_chained_commands_are_refused(text):
 
 
 @pytest.mark.parametrize("text", [
-    "form a 2 m by 3 m grid", "go back to the start", "move north 2 m", "land",
+    "form a 2 m by 3 m grid", "move north 2 m", "form a circle of radius 2 m facing north",
     "make a circle with the drones 1 m apart", "__import__('os').system('ls')",
     "{{7*7}}", "' OR 1=1 --", "\x00\x01\x02", "🚁🚁🚁",
 ])
@@ -61,8 +61,8 @@ def test_unsupported_or_hostile_commands_are_refused(text):
 
 
 def test_text_is_data_never_code():
-    spec = parse_command("form a circle; import os")
-    assert isinstance(spec, FormationSpec) and spec.shape == "circle"
+    with pytest.raises(CommandNotUnderstood, match='understood a circle, but not "import os"'):
+        parse_command("form a circle; import os")
 
 
 def test_label_between_two_numbers_goes_to_the_unlabelled_one():

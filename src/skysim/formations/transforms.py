@@ -138,3 +138,24 @@ def _finite(value: float, name: str) -> float:
     if not math.isfinite(number):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return number
+
+
+def measure_formation(positions: np.ndarray, measure: str) -> float:
+    """A size of the formation at ``positions`` (N, 3) m, in m.
+
+    "radius": mean distance of the drones from their centroid (a circle's radius);
+    "diameter" and "width": twice the largest such distance (a circle's diameter);
+    "spacing": the smallest distance between two drones.
+    """
+    points = np.asarray(positions, dtype=np.float64)
+    offsets = np.linalg.norm(points - points.mean(axis=0), axis=1)
+    if measure == "radius":
+        return float(offsets.mean())
+    if measure in ("diameter", "width"):
+        return 2.0 * float(offsets.max())
+    if measure == "spacing":
+        if len(points) < 2:
+            return 0.0
+        distances, _ = cKDTree(points).query(points, k=2)
+        return float(distances[:, 1].min())
+    raise ValueError(f"unknown measure {measure!r}; valid: radius, diameter, width, spacing")

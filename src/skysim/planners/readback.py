@@ -31,7 +31,7 @@ def describe(spec: dict[str, Any]) -> str:
 
 
 def _number(value: float) -> str:
-    return f"{value:.3g}" if abs(value) < 1000 else f"{value:.0f}"
+    return f"{value + 0.0:.3g}" if abs(value) < 1000 else f"{value:.0f}"
 
 
 def _shape(spec: dict[str, Any]) -> str:
@@ -77,7 +77,7 @@ def _relative(spec: dict[str, Any]) -> str:
         "move_to": lambda: f"a move of the formation's centre to {where}",
         "altitude": lambda: f"a change of altitude to {_number(_altitude(spec))} m",
         "rotate": lambda: _rotation(spec, where),
-        "scale": lambda: f"a resize by a factor of {_number(float(spec.get('factor', 1)))}",
+        "scale": lambda: _resize(spec),
         "swap": lambda: "every drone swapping with the drone opposite it",
         "converge": lambda: f"everyone converging on {where}",
         "hold": lambda: "holding position",
@@ -87,6 +87,16 @@ def _relative(spec: dict[str, Any]) -> str:
         "mirror": lambda: f"a mirror image {spec.get('mirror', 'left to right')}",
     }
     return texts.get(action, lambda: f"the action '{action}'")()
+
+
+def _resize(spec: dict[str, Any]) -> str:
+    measure = spec.get("measure")
+    if measure is None:
+        return f"a resize by a factor of {_number(float(spec.get('factor') or 1))}"
+    if spec.get("target") is not None:
+        return f"a resize to a {measure} of {_number(float(spec['target']))} m"
+    change = float(spec.get("change") or 0.0)
+    return f"a resize of the {measure} by {'+' if change >= 0 else '-'}{_number(abs(change))} m"
 
 
 def _altitude(spec: dict[str, Any]) -> float:
@@ -109,7 +119,7 @@ def flight_summary(goals: np.ndarray) -> str:
     n = len(goals)
     if n == 0 or not np.isfinite(goals).all():
         return f"{n} goals"
-    centre = goals.mean(axis=0)
+    centre = np.round(goals.mean(axis=0), 6) + 0.0  # no "-0.00"
     size = goals.max(axis=0) - goals.min(axis=0)
     text = (f"{n} drone{'s' if n != 1 else ''} centred at ({centre[0]:.2f}, {centre[1]:.2f}, "
             f"{centre[2]:.2f}) m, {size[0]:.2f} × {size[1]:.2f} × {size[2]:.2f} m")

@@ -10,7 +10,7 @@ refuses and names it: ``understood a circle of radius 2 m, but not "y z plane"``
 from __future__ import annotations
 
 from skysim.errors import CommandNotUnderstood
-from skysim.planners.offline.quantities import NUMBER, Scan
+from skysim.planners.offline.quantities import Scan
 
 FILLER_WORDS = frozenset({
     # politeness and address
@@ -26,7 +26,8 @@ FILLER_WORDS = frozenset({
     "a", "an", "the", "and", "with", "in", "on", "at", "by", "for", "from", "into", "onto",
     "as", "is", "are", "am", "be", "been", "being", "it", "its", "their", "them", "they",
     "this", "that", "these", "those", "there", "here", "then", "which", "each", "every",
-    "other", "some", "total", "overall", "about", "around", "roughly", "approximately",
+    "other", "some", "total", "overall", "command", "commanding", "order", "ordering",
+    "instruct", "tell", "ask", "asking", "request", "requesting", "first", "ready", "about", "around", "roughly", "approximately",
     "approx", "exactly", "precisely", "nicely", "neatly", "also", "too", "again", "same",
     "formation", "formations", "shape", "pattern", "configuration", "arrangement", "layout",
     "figure", "positions", "position", "places", "place", "spots", "spot", "another",
@@ -46,7 +47,7 @@ def unused_spans(scan: Scan) -> list[str]:
     for i, tok in enumerate(scan.tokens):
         if i in scan.used or (tok.text in FILLER_WORDS and tok.value is None):
             continue
-        word = f"{tok.value:g}" if tok.text == NUMBER else tok.text
+        word = f"{tok.value:g}" if tok.value is not None else tok.text
         if i == last + 1 and spans:
             spans[-1].append(word)
         else:

@@ -17,7 +17,7 @@ question.
 
 from __future__ import annotations
 
-from skysim.errors import CommandNotUnderstood
+from skysim.errors import NotFlown
 from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.quantities import Scan
 
@@ -49,18 +49,6 @@ _HALT_OBJECTS = frozenset({"that", "it", "this", "everything", "all", "last", "p
 _POLITE = frozenset({"please", "kindly", "now", "just"})
 _ORDER_VERBS = frozenset({*lx.FORM_VERBS, *lx.ACTION_VERBS, "land", "take", "return",
                           "back", "spread", "mirror", "flip", "do"})
-
-
-class NotFlown(CommandNotUnderstood):
-    """The text is not an order to fly now (a negation, condition or question).
-
-    kind: "negation", "condition" or "question"; word: the word that made it so.
-    """
-
-    def __init__(self, message: str, kind: str, word: str) -> None:
-        super().__init__(message)
-        self.kind = kind
-        self.word = word
 
 
 def check_intent(scan: Scan) -> None:

@@ -71,6 +71,10 @@ SHAPE_WORDS: dict[str, str] = {
     "square": "square",
     "circle": "circle", "ring": "circle", "circular": "circle",
 }
+# Adjectives that say nothing beyond the shape itself ("a regular hexagon").
+SHAPE_ADJECTIVES = {"regular", "equilateral", "perfect", "even", "evenly", "uniform",
+                    "uniformly", "neat", "nice", "proper", "symmetric", "symmetrical",
+                    "spaced", "distributed"}
 # When a command names several shapes ("square pyramid", "square grid"), the first here wins.
 SHAPE_PRIORITY = ("tree", "pyramid", "helix", "cube", "sphere", "grid", "star", "polygon",
                   "v", "line", "triangle", "square", "circle")
@@ -99,7 +103,7 @@ PREFIX_ROLES: dict[str, str] = {
     "inner radius": "inner_radius", "outer radius": "outer_radius",
     "base radius": "base_radius", "base width": "base", "base side": "base",
     "side length": "side", "edge length": "side", "side lengths": "side",
-    "flight level": "altitude", "distance between": "spacing",
+    "flight level": "altitude", "distance between": "spacing", "opening angle": "angle",
     "radius": "radius", "radii": "radius", "r": "radius",
     "diameter": "diameter", "width": "extent", "size": "extent", "span": "extent",
     "side": "side", "sides": "side", "edge": "side", "edges": "side",
@@ -120,7 +124,7 @@ POSTFIX_ROLES: dict[str, str] = {
     "width": "extent", "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "apart": "spacing", "spacing": "spacing", "gap": "spacing", "between": "spacing",
     "separation": "spacing", "long": "length", "length": "length",
-    "base": "base", "tall": "tall", "high": "height", "height": "height", "altitude": "altitude",
+    "wide base": "base", "base": "base", "tall": "tall", "high": "height", "height": "height", "altitude": "altitude",
     "above": "altitude", "up": "altitude", "elevation": "altitude",
     "angle": "angle",
 }
@@ -180,6 +184,11 @@ DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "down": (0, 0, -1), "downward": (0, 0, -1), "downwards": (0, 0, -1),
     "lower": (0, 0, -1),
 }
+# Refused: the world frame (X forward, Y left, Z up) declares no north.
+COMPASS_WORDS = {"north", "south", "east", "west", "northeast", "northwest", "southeast",
+                 "southwest", "northward", "northwards", "southward", "southwards",
+                 "eastward", "eastwards", "westward", "westwards", "northern", "southern",
+                 "eastern", "western"}
 # verb -> action; a command is relative when one of these appears
 ACTION_VERBS: dict[str, str] = {
     "move": "move", "shift": "move", "translate": "move", "slide": "move", "nudge": "move",
@@ -226,13 +235,14 @@ ACTION_PHRASES: dict[str, str] = {
     "twice as big": "scale", "twice as large": "scale", "twice the size": "scale",
     "bigger": "scale", "larger": "scale",
     "smaller": "scale", "wider": "scale", "tighter": "scale", "scale up": "scale",
+    "narrower": "scale", "looser": "scale", "as wide": "scale",
     "scale down": "scale",
     "hold position": "hold", "in place": "hold", "where you are": "hold",
     "stand still": "hold", "stay put": "hold",
 }
-GROW_WORDS = ("expand", "grow", "enlarge", "spread", "spread out", "widen", "bigger", "larger", "wider",
+GROW_WORDS = ("expand", "grow", "enlarge", "spread", "spread out", "widen", "looser", "bigger", "larger", "wider",
               "inflate", "scale up", "increase")
-SHRINK_WORDS = ("shrink", "contract", "tighten", "smaller", "tighter", "compress",
+SHRINK_WORDS = ("shrink", "contract", "tighten", "smaller", "tighter", "compress", "narrower",
                 "scale down", "reduce", "decrease")
 MULTIPLIER_WORDS = {"double": 2.0, "twice": 2.0, "triple": 3.0, "thrice": 3.0,
                     "halve": 0.5}

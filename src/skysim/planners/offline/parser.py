@@ -18,12 +18,20 @@ from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.coverage import check_coverage
 from skysim.planners.offline.intent import check_intent, halt_span
 from skysim.planners.offline.quantities import Scan, scan
-from skysim.planners.offline.relative import RelativeSpec, find_action, parse_relative
+from skysim.planners.offline.relative import (
+    RelativeSpec,
+    find_action,
+    parse_relative,
+    use_action_words,
+)
 from skysim.planners.offline.roles import bind
 from skysim.planners.offline.shapes import parse_shape
 from skysim.planners.readback import describe
 
 _SHAPE_PHRASES = sorted(lx.SHAPE_WORDS, key=lambda p: -len(p.split()))
+_SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "hover",
+                "hovering", "threedim", "on"}
+"""Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
 _NEW_MARKERS = {"a", "an", "into", "in", "as", "of", *lx.FORM_VERBS}
 
 
@@ -64,6 +72,12 @@ def parse(text: str) -> ParseResult:
         raise CommandNotUnderstood("empty command; try e.g. " + ", ".join(lx.EXAMPLES[:3]))
     words = scan(text)
     check_intent(words)
+    compass = sorted(words.words() & lx.COMPASS_WORDS)
+    if compass:
+        raise CommandNotUnderstood(
+            f"'{compass[0]}' is a compass direction, but the world frame has no declared "
+            "north (X is forward, Y left, Z up): say forward, back, left or right. Try "
+            + ", ".join(lx.EXAMPLES))
     chained = next((w for w in lx.SEQUENCE_WORDS if words.has(w)), None)
     if chained is not None:
         raise CommandNotUnderstood(f"one command at a time, please ('{chained}' chains "
@@ -76,8 +90,9 @@ def parse(text: str) -> ParseResult:
 def _interpret(words: Scan) -> ParseResult:
     """The spec, marking on ``words`` every token it used."""
     halt = halt_span(words)
-    if halt is not None and (len(halt) > 1 or words.word(halt[0]) != "stop"):
+    if halt is not None and (len(halt) > 1 or words.word(halt[0]) in ("cancel", "abort")):
         words.use(*halt)
+        use_action_words(words, "hold")
         said = " ".join(words.word(i) for i in halt)
         return ParseResult(RelativeSpec("hold"), (f"read '{said}' as: hold position",))
     mentions = find_shapes(words)
@@ -87,7 +102,8 @@ def _interpret(words: Scan) -> ParseResult:
         return _shape_result(words, new or mentions)
     if action is not None:
         for mention in mentions:  # "rotate the circle": the formation flying now
-            words.use_span(mention.index, mention.index + len(mention.word.split()))
+            if _names_current(words, mention.index):
+                words.use_span(mention.index, mention.index + len(mention.word.split()))
         notes: list[str] = []
         return ParseResult(parse_relative(words, action, notes), tuple(notes))
     implied = _implied_shape(words)
@@ -129,12 +145,22 @@ def _is_reference(words: Scan, i: int) -> bool:
     return False
 
 
+def _names_current(words: Scan, i: int) -> bool:
+    """"the circle", "your current grid", "this whole formation": right before the shape."""
+    j = i - 1
+    while words.word(j) in ("current", "existing", "whole", "entire", "same", "present"):
+        j -= 1
+    return words.word(j) in lx.REFERENCE_WORDS
+
+
 def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
     ranked = sorted(mentions, key=lambda m: lx.SHAPE_PRIORITY.index(m.shape))
     chosen = ranked[0]
     for mention in mentions:
         words.use_span(mention.index, mention.index + len(mention.word.split()))
-    words.use(*(i for i, t in enumerate(words.tokens) if t.text in lx.FORM_VERBS))
+    words.use(*(i for i, t in enumerate(words.tokens) if t.text in _SHAPE_VERBS))
+    for phrase in ("out of", "made of", "made up of", "consisting of"):
+        words.use_phrase(phrase)
     spec, draft = parse_shape(words, chosen.shape, chosen.word)
     others = sorted({m.word for m in ranked if m.shape != chosen.shape})
     if others:

@@ -12,8 +12,9 @@ import time
 
 import numpy as np
 
+from skysim.assignment import assigned_goals
 from skysim.config import Config
-from skysim.errors import PlanRejected
+from skysim.errors import NotFlown, PlanRejected, SkySimError
 from skysim.formations import (
     build_formation,
     converge,
@@ -25,12 +26,14 @@ from skysim.formations import (
     translate,
 )
 from skysim.formations.layout import SPACING_TOLERANCE_M, FormationSpec
+from skysim.formations.transforms import measure_formation
+from skysim.guard import check_goals
 from skysim.planners.base import PLANNERS, PlanContext
-from skysim.planners.offline.intent import NotFlown
 from skysim.planners.offline.parser import ParseResult, parse
-from skysim.planners.readback import flight_summary, read_back
 from skysim.planners.offline.relative import RelativeSpec
-from skysim.types import Plan, SwarmState
+from skysim.planners.offline.sequence import split_steps
+from skysim.planners.readback import describe, flight_summary, read_back
+from skysim.types import Plan, PlanStep, SwarmState
 
 
 class OfflinePlanner:
@@ -41,9 +44,29 @@ class OfflinePlanner:
     def plan(self, command: str, state: SwarmState, ctx: PlanContext) -> Plan:
         """Goals (N, 3) m, world frame, for ``command`` given ``state``.
 
+        A command of several steps is planned step by step, each from the goals of the one
+        before (guarded and assigned to drones), and returns them all in ``Plan.steps``.
         Raises `CommandNotUnderstood` (language) or `PlanRejected` (impossible geometry).
         """
         start = time.perf_counter()
+        texts = split_steps(command)
+        if len(texts) == 1:
+            return self._plan_step(command, state, ctx, start)
+        steps, current = [], state
+        for number, text in enumerate(texts, 1):
+            try:
+                plan = self._plan_step(text, current, ctx, time.perf_counter())
+                goals = check_goals(plan.goals, state.n, ctx.geofence, landing=plan.landing)
+            except SkySimError as error:
+                raise type(error)(f"step {number} ('{text}'): {error}") from None
+            if not plan.ordered:
+                goals = assigned_goals(current.positions, goals)
+            steps.append(PlanStep(text, goals, plan.notes, plan.warnings, plan.spec))
+            current = SwarmState.at_rest(goals)
+        return _sequence_plan(command, self.name, steps, time.perf_counter() - start)
+
+    def _plan_step(self, command: str, state: SwarmState, ctx: PlanContext,
+                   start: float) -> Plan:
         result = _parse(command, state)
         if isinstance(result.spec, FormationSpec):
             goals, notes, warnings = _shape_goals(result.spec, result.drones, state, ctx)
@@ -57,6 +80,17 @@ class OfflinePlanner:
                     latency_s=time.perf_counter() - start,
                     notes=(read_back(spec, goals), *result.notes, *notes),
                     warnings=(*result.warnings, *warnings), spec=spec)
+
+
+def _sequence_plan(command: str, planner: str, steps: list[PlanStep], latency_s: float) -> Plan:
+    """One plan flying ``steps`` in order; its goals are the last step's (drone order)."""
+    specs = [step.spec for step in steps]
+    said = "; ".join(f"{k}. {describe(spec)}" for k, spec in enumerate(specs, 1))
+    warnings = tuple(f"step {k}: {w}" for k, step in enumerate(steps, 1) for w in step.warnings)
+    spec = {"kind": "steps", "action": specs[-1].get("action"), "steps": specs}
+    return Plan(command=command, planner=planner, goals=steps[-1].goals, ordered=True,
+                latency_s=latency_s, notes=(f"{len(steps)} steps: {said}",),
+                warnings=warnings, spec=spec, steps=tuple(steps))
 
 
 def _parse(command: str, state: SwarmState) -> ParseResult:
@@ -119,7 +153,7 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
         pivot = None if spec.point is None else _fill(spec.point, centroid)[:2]
         return rotate_about_vertical(positions, math.radians(spec.angle_deg or 0.0), pivot)
     if spec.action == "scale":
-        return scale_about_centre(positions, spec.factor)
+        return scale_about_centre(positions, _factor(spec, positions, notes))
     if spec.action == "swap":
         return positions[opposite_permutation(positions)]
     if spec.action == "converge":
@@ -136,6 +170,22 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
         goals[:, k] = 2.0 * centroid[k] - positions[:, k]
         return goals
     return positions.copy()
+
+
+def _factor(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> float:
+    """The scale factor, from ``spec.factor`` or a measure of ``positions`` (N, 3) m."""
+    if spec.measure is None:
+        return float(spec.factor or 1.0)
+    now = measure_formation(positions, spec.measure)
+    if not now > 1e-6:
+        raise ValueError(f"the formation has no {spec.measure} to change (it is "
+                         f"{now:.2f} m)")
+    new = spec.target if spec.target is not None else now + (spec.change or 0.0)
+    if not new > 0:
+        raise ValueError(f"the {spec.measure} would become {new:.2f} m")
+    notes.append(f"{spec.measure} {now:.2f} m -> {new:.2f} m: scaling by {new / now:.3g} "
+                 "about the formation's centre")
+    return new / now
 
 
 def _home_goals(positions: np.ndarray, ctx: PlanContext) -> np.ndarray:

@@ -181,6 +181,9 @@ def _read_number(words: list[str], i: int) -> tuple[float, int] | None:
         return _read_tail(words, *_read_words(words, i + 1))
     if w in ("a", "an") and nxt in lx.FRACTIONS:
         w, i, nxt = nxt, i + 1, words[i + 2] if i + 2 < len(words) else ""
+    if w in lx.FRACTIONS and nxt in ("a", "an") and _at(words, i + 2) in lx.SCALES:
+        whole, j = _read_words(words, i + 2)  # "half a dozen"
+        return lx.FRACTIONS[w] * whole, j
     if w in lx.FRACTIONS:
         # "half a metre": the article belongs to the unit
         skip = 2 if nxt in ("a", "an") and _at(words, i + 2) in lx.UNITS else 1
@@ -249,6 +252,8 @@ def _quantities(tokens: list[Token]) -> list[Quantity]:
         if tok.value is None or (out and i < out[-1].end):
             continue
         unit = tokens[i + 1].text if i + 1 < len(tokens) else ""
+        if unit == "in" and _inches(tokens, i + 2):
+            unit = "inches"
         if unit not in lx.UNITS:
             out.append(Quantity(tok.value, None, i, i + 1))
             continue
@@ -256,8 +261,34 @@ def _quantities(tokens: list[Token]) -> list[Quantity]:
         value, end = tok.value, i + 2
         if _word_is(tokens, end, "and") and _token_is(tokens, end + 1, 0.5):
             value, end = value + 0.5, end + 2  # "a metre and a half"
-        out.append(Quantity(value * factor, dim, i, end, unit))
+        value, end = _compound(tokens, value * factor, end, factor)
+        out.append(Quantity(value, dim, i, end, unit))
     return out
+
+
+def _inches(tokens: list[Token], after: int) -> bool:
+    """"18 in" is inches when nothing that "in" could introduce follows it."""
+    nxt = tokens[after].text if after < len(tokens) else ""
+    return nxt in _AFTER_INCHES or (nxt not in lx.FILLERS and nxt not in _IN_OBJECTS
+                                    and not nxt.isalpha())
+
+
+_AFTER_INCHES = {"", "and", "up", "down", "high", "tall", "wide", "across", "apart", "long",
+                 "forward", "back", "left", "right", "higher", "lower", "radius", "then"}
+_IN_OBJECTS = {"x", "y", "z", "a", "an", "the", "front", "place", "total", "each"}
+
+
+def _compound(tokens: list[Token], value: float, end: int, factor: float) -> tuple[float, int]:
+    """"5 ft 6 in", "1 m 20 cm": a smaller unit right after adds to the first."""
+    if end + 1 >= len(tokens) or tokens[end].value is None:
+        return value, end
+    unit = tokens[end + 1].text
+    if unit == "in":
+        unit = "inches"
+    smaller = lx.UNITS.get(unit)
+    if smaller is None or smaller[0] != "length" or not smaller[1] < factor:
+        return value, end
+    return value + tokens[end].value * smaller[1], end + 2
 
 
 def _word_is(tokens: list[Token], i: int, word: str) -> bool:

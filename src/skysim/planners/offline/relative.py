@@ -24,6 +24,12 @@ _DIR_FILLERS = {"by", "of", "the", "to", "a", "an", "about", "roughly", "exactly
                 "another", "further", "more", "farther", "extra", "its", "your", "along",
                 "in", "on", "swarm", "formation", "drones", "group", "everyone", "all", "them",
                 "it", "fleet", "whole", "entire", "shape", "towards", "toward"}
+MEASURES = {"radius": "radius", "radii": "radius", "diameter": "diameter", "wider": "width",
+            "narrower": "width", "width": "width", "wide": "width", "across": "width",
+            "spacing": "spacing", "apart": "spacing", "gap": "spacing", "gaps": "spacing",
+            "distance between": "spacing", "separation": "spacing", "spread": "width",
+            "tighter": "spacing", "looser": "spacing"}
+"""Words naming a size of the current formation, and the measure each names."""
 _SIZE_CUES = ("times", "the size", "as big", "as large", "size", "its size")
 _TARGET_LEADS = {"to", "at"}
 _TARGET_SKIP = {"a", "an", "the", "of", "height", "altitude", "elevation", "level", "new",
@@ -48,6 +54,9 @@ class RelativeSpec:
         "hold" (stay), "land" (each drone straight down to z = 0), "takeoff" (each drone
         straight up to ``altitude``), "home" (each drone back to its start), "mirror"
         (each drone reflected through the centroid's plane normal to ``axis``, "x" or "y").
+        A "scale" may instead name a ``measure`` of the current formation ("radius",
+        "diameter", "width", "spacing") and its new value ``target`` or its ``change``, m:
+        the factor then comes from the formation as it is.
     """
 
     action: str
@@ -57,6 +66,9 @@ class RelativeSpec:
     factor: float | None = None
     point: Point | None = None
     axis: str | None = None
+    measure: str | None = None
+    target: float | None = None
+    change: float | None = None
 
     def to_dict(self) -> dict[str, object]:
         """JSON-able form: {"kind": "relative", "action": ..., "offset_m": [...], ...}."""
@@ -82,6 +94,8 @@ def find_action(scan: Scan) -> str | None:
     if any(q.bare and any(scan.matches(q.end, c) for c in _SIZE_CUES) for q in scan.quantities):
         found.add("scale")
     action = next((a for a in ACTION_PRIORITY if a in found), None)
+    if action == "move" and not _directions(scan) and any(w in MEASURES for w in scan.words()):
+        return "scale"  # "set the spacing to 2 m"
     if action == "scale" and scan.words() & {"altitude", "height", "elevation"}:
         # "increase the altitude by 1 m" is a climb, not a resize
         return "descend" if any(scan.has(w) for w in lx.SHRINK_WORDS) else "climb"
@@ -92,14 +106,13 @@ _VERB_GROUPS = {"takeoff": {"takeoff", "climb"}, "land": {"land", "descend"},
                 "home": {"home", "move"}, "mirror": {"mirror"},
                 "move": {"move", "climb", "descend"}, "climb": {"move", "climb"},
                 "descend": {"move", "descend"}, "hold": {"hold"}, "rotate": {"rotate"},
-                "scale": {"scale"}, "swap": {"swap"}, "converge": {"converge", "move"}}
+                "scale": {"scale", "move"}, "swap": {"swap"}, "converge": {"converge", "move"}}
 _ACTION_WORDS = {
-    "swap": ("opposite", "across", "directly", "diagonally", "partner", "counterpart",
+    "swap": ("opposite", "across", "directly", "partner", "counterpart",
              "other side", "far side", "opposite side"),
     "converge": ("point", "spot", "single", "one", "together", "centre", "center", "same",
                  "middle", "common"),
-    "scale": ("times", "the size", "size", "as big", "as large", "big", "large", "factor",
-              "by a factor"),
+    "scale": ("times", "the size", "size", "as big", "as large", "factor", "by a factor"),
     "rotate": ("around", "round", "about face"),
 }
 
@@ -117,6 +130,9 @@ def use_action_words(scan: Scan, action: str) -> None:
     if action == "scale":
         for phrase in (*lx.GROW_WORDS, *lx.SHRINK_WORDS, *lx.MULTIPLIER_WORDS):
             scan.use_phrase(phrase)
+    if action in ("swap", "converge"):  # "the one opposite", "one point"
+        scan.use(*(i for i, t in enumerate(scan.tokens) if t.value == 1 and (
+            scan.word(i - 1) == "the" or scan.word(i + 1) in ("point", "spot", "place"))))
 
 
 def parse_relative(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
@@ -197,6 +213,9 @@ def _movement(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
         return RelativeSpec("altitude", altitude=_length(target, "altitude", allow_zero=True))
     if action == "hold":
         return RelativeSpec("hold")
+    if action in ("climb", "descend"):  # "increase the altitude by 1 m"
+        for word in ("increase", "decrease", "reduce", "altitude", "height", "elevation"):
+            scan.use_phrase(word)
     offset = _offset(scan, action, notes)
     if offset is None:
         raise CommandNotUnderstood(
@@ -342,6 +361,9 @@ def _scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
     shrink = any(scan.has(w) for w in lx.SHRINK_WORDS)
     if grow and shrink:
         raise CommandNotUnderstood("asked to both grow and shrink the formation")
+    length = next((q for q in scan.quantities if q.dim == "length"), None)
+    if length is not None:
+        return _resize_to(scan, length, grow, shrink)
     factor = _factor(scan, grow, shrink, notes)
     if not factor > 0:
         raise CommandNotUnderstood(f"the scale factor must be positive, got {factor:g}")
@@ -353,10 +375,9 @@ def _factor(scan: Scan, grow: bool, shrink: bool, notes: list[str]) -> float:
         if word in scan.words():
             return 1.0 / value if shrink and value > 1 else value
     for q in scan.quantities:
-        if q.dim == "length":
-            raise CommandNotUnderstood(f"cannot scale by a length ({q.value:g} m); give a "
-                                       "factor, e.g. 'scale by 2' or 'shrink by 50%'")
         to = scan.word(q.start - 1) == "to"
+        if q.dim not in (None, "percent"):
+            continue
         scan.use_quantity(q)
         if q.dim == "percent":
             if to or not (grow or shrink):
@@ -373,6 +394,27 @@ def _factor(scan: Scan, grow: bool, shrink: bool, notes: list[str]) -> float:
         return factor
     raise CommandNotUnderstood("understood a resize but not by how much; say e.g. "
                                "'scale by 2', 'twice as big' or 'shrink by 50%'")
+
+
+def _resize_to(scan: Scan, q: Quantity, grow: bool, shrink: bool) -> RelativeSpec:
+    """"increase the radius to 3 m", "make the circle 1 m wider", "set the spacing to 2 m"."""
+    measure = next((m for word, m in MEASURES.items() if scan.use_phrase(word)), None)
+    if measure is None:
+        raise CommandNotUnderstood(f"understood a resize by {q.value:g} m but not of what; say "
+                                   "the radius, the width or the spacing (e.g. 'increase the "
+                                   "radius to 3 m', 'make it 1 m wider')")
+    scan.use_quantity(q)
+    scan.use_phrase("to")
+    lead = {scan.word(j) for j in range(max(q.start - 5, 0), q.start)}
+    if "to" in lead or not (grow or shrink or "by" in lead):
+        return RelativeSpec("scale", measure=measure, target=_length(q, measure))
+    delta = _length(q, f"change of {measure}")
+    if shrink:
+        delta = -delta
+    elif not grow:
+        raise CommandNotUnderstood(f"say whether the {measure} should grow or shrink by "
+                                   f"{q.value:g} m")
+    return RelativeSpec("scale", measure=measure, change=delta)
 
 
 def _convergence(scan: Scan, notes: list[str]) -> RelativeSpec:

@@ -190,9 +190,11 @@ def bind(scan: Scan, used: frozenset[int]) -> list[Bound]:
         if label and label[-1] in claimed:
             role, label = None, ()
         if counts[q.start] is not None:
-            out.append(Bound(q, counts[q.start], after_at, (q.end,)))
+            of_you = (q.end, q.end + 1, q.end + 2) if scan.word(q.end) == "of" else (q.end,)
+            out.append(Bound(q, counts[q.start], after_at, of_you))
         elif role is not None:
-            out.append(Bound(q, role, after_at, label))
+            same = after[q.start][0] == role  # "spaced 1.2 m apart": both label it
+            out.append(Bound(q, role, after_at, label + (after[q.start][1] if same else ())))
         else:
             out.append(Bound(q, after[q.start][0], after_at, after[q.start][1]))
     return out
@@ -203,6 +205,8 @@ def _count(scan: Scan, q: Quantity) -> str | None:
         return "turns"
     if q.bare and scan.word(q.end) in lx.COUNT_NOUNS:
         return lx.COUNT_NOUNS[scan.word(q.end)]
+    if q.bare and scan.word(q.end) == "of" and scan.word(q.end + 1) in ("you", "us", "them"):
+        return "drones"  # "the eight of you"
     return None
 
 

@@ -225,6 +225,8 @@ def _axis_word(scan: Scan) -> str | None:
         if tok.text in lx.AXIS_WORDS and (scan.word(i + 1) in ("axis", "direction")
                                           or scan.word(i - 1) in ("along", "to")):
             scan.use(i, *(k for k in (i + 1,) if scan.word(k) in ("axis", "direction")))
+            lead = i - 2 if scan.word(i - 1) == "the" else i - 1
+            scan.use(*(k for k in (lead,) if scan.word(k) in _HEADING))
             return lx.AXIS_WORDS[tok.text]
     return None
 

@@ -1,0 +1,51 @@
+"""Commands of several steps: "take off to 1 m, then form a circle, then land".
+
+``split_steps(text)`` cuts a command where a sequence word ("then", "after that",
+"followed by", "next", "finally", ";") or an "and" before a new order verb ("... and land")
+starts another step. Each piece is then planned on its own, from the goals of the one
+before it. "move 1 m left and 2 m up" stays one step: "and" is followed by a number.
+"""
+
+from __future__ import annotations
+
+import re
+
+from skysim.errors import CommandNotUnderstood
+from skysim.planners.offline.coverage import FILLER_WORDS
+
+MAX_STEPS = 12
+"""Longer sequences are refused (use a scenario file)."""
+
+_ORDER_VERBS = (
+    "form", "make", "arrange", "create", "build", "land", "take off", "line up", "return",
+    "come back", "go back", "go home", "move", "fly", "go", "shift", "climb", "ascend",
+    "descend", "rise", "drop", "rotate", "turn", "spin", "scale", "expand", "grow", "shrink",
+    "swap", "converge", "gather", "hover", "hold", "stay", "mirror", "flip", "spread",
+    "back up", "lift off", "touch down", "rise", "increase", "decrease", "set", "switch",
+    "change", "trade", "exchange", "get into", "assemble", "regroup", "shift",
+)
+_VERBS = "|".join(sorted({re.escape(v).replace(r"\ ", r"\s+") for v in _ORDER_VERBS},
+                         key=len, reverse=True))
+_SEPARATOR = re.compile(
+    r"\s*(?:[,;]\s*)?(?:\band\s+)?\b(?:then|afterwards|after\s+that|followed\s+by|"
+    r"next|finally|and\s+finally|lastly)\b\s*,?\s*"
+    rf"|\s*;\s*|\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
+    re.IGNORECASE)
+_LEADING = re.compile(r"^\s*(?:first(?:ly)?|to\s+start|start\s+by)\b[\s,]*", re.IGNORECASE)
+
+
+def split_steps(text: str) -> list[str]:
+    """The steps of ``text`` in order (one element for a single command)."""
+    pieces = [_LEADING.sub("", p).strip(" ,.") for p in _SEPARATOR.split(text)]
+    steps: list[str] = []
+    carry = ""
+    for piece in (p for p in pieces if p):
+        if all(w in FILLER_WORDS for w in re.findall(r"[a-z']+", piece.lower())):
+            carry += piece + " "  # "okay guys, line up": the address joins the next step
+            continue
+        steps.append(carry + piece)
+        carry = ""
+    if len(steps) > MAX_STEPS:
+        raise CommandNotUnderstood(f"{len(steps)} steps in one command; the limit is "
+                                   f"{MAX_STEPS} (use a scenario file for longer sequences)")
+    return steps or [text]
