@@ -105,7 +105,7 @@ def test_default_tree_stands_on_the_minimum_safe_altitude():
 @pytest.mark.parametrize("shape", sorted(shapes.SHAPES))
 @pytest.mark.parametrize("n", [1, 3, 10, 30, 1000])
 def test_default_formations_fit_in_the_geofence(shape, n):
-    params = {"sides": 6} if shape == "polygon" else {}
+    params = {"polygon": {"sides": 6}, "letter": {"text": "SKY"}}.get(shape, {})
     formation = build(shape, n, params=params)
     assert inside(formation.points), formation.points
     assert not any("geofence" in w or "fit" in w for w in formation.warnings)

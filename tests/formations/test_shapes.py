@@ -12,7 +12,7 @@ from skysim.formations import shapes
 from skysim.formations.shapes import SHAPES
 
 NS = [1, 2, 3, 4, 5, 7, 8, 10, 30, 1000]
-EXTRA = {"polygon": {"sides": 6}}
+EXTRA = {"polygon": {"sides": 6}, "letter": {"text": "SKY"}}
 
 
 def call(name, n, **params):
@@ -292,8 +292,11 @@ def test_impossible_parameters_raise_value_error(call_, message):
 
 def test_shape_tables_are_consistent():
     assert set(SHAPES) == {"circle", "line", "grid", "polygon", "triangle", "square", "star",
-                           "sphere", "cube", "tree", "pyramid", "helix", "v"}
+                           "sphere", "cube", "tree", "pyramid", "helix", "v", "rectangle",
+                           "ellipse", "rings", "arc", "heart", "letter", "cylinder", "torus",
+                           "tetrahedron", "octahedron"}
     assert set(shapes.FLAT_SHAPES) == {"circle", "line", "grid", "polygon", "triangle", "square",
-                                  "star", "v"}
-    assert set(shapes.BASED_SHAPES) == {"tree", "pyramid", "helix"}
+                                       "star", "v", "rectangle", "ellipse", "rings", "arc",
+                                       "heart", "letter"}
+    assert set(shapes.BASED_SHAPES) == {"tree", "pyramid", "helix", "cylinder", "tetrahedron"}
     assert all(target in SHAPES for target in shapes.SHAPE_ALIASES.values())

@@ -1,10 +1,11 @@
 """Formation geometry: exact shapes for any N, placement in the geofence, and transforms.
 
 - ``shapes``: local-frame generators ``shape(n, **params) -> (n, 3)`` and ``SHAPES``
-  (the flat figures; the solid ones in ``solids``, their shared checks and building
-  blocks in ``primitives``).
+  (the first flat figures; more outlines in ``curves``, text in ``letters``, the solid
+  ones in ``solids``, their shared checks and building blocks in ``primitives``).
 - ``layout``: ``build_formation(FormationSpec, n, geofence, r_min) -> Formation``, the
-  sensible defaults (size, orientation, placement) and the spacing/geofence warnings.
+  sensible defaults (orientation, placement; sizes in ``sizing``) and the
+  spacing/geofence warnings.
 - ``transforms``: relative commands (translate, rotate, scale, swap with the opposite drone).
 """
 

@@ -8,23 +8,23 @@ Orientation
     ``axis`` ("x", default: the YZ plane, facing the operator along +X; or "y"); the local
     +X direction becomes up, so a circle's first drone, a star's first tip and a
     triangle's apex point up and grid row 0 is the top row. A line's ``axis`` is its
-    direction (default "y", left-right; ``plane`` is ignored for lines). A helix's ``axis``
-    is its axis (default "z"). Other combinations are ignored.
+    direction (default "y", left-right; ``plane`` is ignored for lines). A helix's or
+    cylinder's ``axis`` is its axis (default "z"). Other combinations are ignored.
 Size
     When ``params`` holds none of the shape's size keywords (``SIZE_PARAMS``), the shape's
     standard size (``DEFAULT_SIZES``) is scaled up, all size keywords together, until
     neighbouring drones are at least ``DEFAULT_SPACING_M`` apart, rounded up to 1 cm, then
     capped (rounded down to 1 cm) so that it still fits in the geofence; a note says what
-    was assumed. A size the user gave is never changed. Grid rows/columns not given get a
-    near-square layout (noted), and a grid with more places than drones is filled row by
-    row (noted).
+    was assumed (`skysim.formations.sizing`). A size the user gave (``spacing`` included)
+    is never changed. Grid rows/columns not given get a near-square layout (noted), and a
+    grid with more places than drones is filled row by row (noted).
 Placement
     The centre's x, y default to 0, 0 (noted). Shapes with no vertical extent (flat,
     horizontal) default to z = ``DEFAULT_ALTITUDE_M``. Anything with height (vertical flat
-    shapes, sphere, cube, tree, pyramid, helix, vertical lines) is centred at
-    ``DEFAULT_ALTITUDE_M`` and then lifted just enough that its lowest point is at
-    ``geofence.min_safe_altitude_m`` (a 2 m sphere ends up centred at 2.5 m); if it is too
-    tall for the band up to ``z_max`` it stays so lifted and a warning says so.
+    shapes, solids, vertical lines) is centred at ``DEFAULT_ALTITUDE_M`` and then lifted
+    just enough that its lowest point is at ``geofence.min_safe_altitude_m`` (a 2 m sphere
+    ends up centred at 2.5 m); if it is too tall for the band up to ``z_max`` it stays so
+    lifted and a warning says so.
     ``spec.altitude`` is the centre's z for centred shapes and the base's z for
     ``BASED_SHAPES``; ``spec.center[2]`` is the bounding-box centre's z (``altitude`` wins
     when both are given). A given placement is never moved: goals outside the geofence or
@@ -38,15 +38,14 @@ Checks
 from __future__ import annotations
 
 import inspect
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from skysim.config import MAX_DRONES, Geofence
 from skysim.errors import PlanRejected
+from skysim.formations.primitives import min_spacing
 from skysim.formations.shapes import (
     BASED_SHAPES,
     FLAT_SHAPES,
@@ -54,30 +53,20 @@ from skysim.formations.shapes import (
     SHAPES,
     grid_size,
 )
+from skysim.formations.sizing import (
+    DEFAULT_ALTITUDE_M,
+    DEFAULT_SIZES,
+    DEFAULT_SPACING_M,
+    FENCE_MARGIN_M,
+    SIZE_PARAMS,
+    default_size,
+    generate,
+)
+from skysim.formations.sizing import metres as _m
 
-DEFAULT_SPACING_M = 1.0
-"""Neighbour distance that default sizes aim for, m."""
-DEFAULT_ALTITUDE_M = 2.0
-"""Height of a formation's centre when the user gave none, m."""
-FENCE_MARGIN_M = 0.25
-"""Default sizes keep this far inside the geofence's sides and ceiling, m."""
-
-SIZE_PARAMS: dict[str, tuple[str, ...]] = {
-    "circle": ("radius",), "line": ("length", "spacing"), "grid": ("spacing",),
-    "polygon": ("radius", "side"), "triangle": ("radius", "side"),
-    "square": ("radius", "side"), "star": ("outer_radius", "inner_radius"),
-    "sphere": ("radius",), "cube": ("side",), "tree": ("height", "base_radius"),
-    "pyramid": ("base", "height"), "helix": ("radius", "height"), "v": ("spacing",),
-}
-"""Keywords that set a shape's size; if the user gave any of them, the size is theirs."""
-DEFAULT_SIZES: dict[str, dict[str, float]] = {
-    "circle": {"radius": 2.0}, "line": {"spacing": 1.0}, "grid": {"spacing": 1.0},
-    "polygon": {"radius": 2.0}, "triangle": {"radius": 2.0}, "square": {"side": 2.0},
-    "star": {"outer_radius": 2.0}, "sphere": {"radius": 2.0}, "cube": {"side": 2.0},
-    "tree": {"height": 3.0, "base_radius": 1.5}, "pyramid": {"base": 3.0, "height": 2.0},
-    "helix": {"radius": 1.5, "height": 3.0}, "v": {"spacing": 1.0},
-}
-"""The standard size of each shape, scaled up with n when the user gave none, m."""
+__all__ = ["DEFAULT_ALTITUDE_M", "DEFAULT_SIZES", "DEFAULT_SPACING_M", "FENCE_MARGIN_M",
+           "SIZE_PARAMS", "SPACING_TOLERANCE_M", "Formation", "FormationSpec",
+           "build_formation", "min_spacing"]
 
 _EYE = np.eye(3)
 # Proper rotations (det +1) taking local points to world; rows are world x, y, z.
@@ -85,8 +74,8 @@ _VERTICAL = {"x": np.array([[0.0, 0, -1], [0, 1, 0], [1, 0, 0]]),   # local x ->
              "y": np.array([[0.0, 1, 0], [0, 0, 1], [1, 0, 0]])}    # local x -> up, y -> x
 _LINE_AXIS = {"y": _EYE, "x": np.array([[0.0, 1, 0], [-1, 0, 0], [0, 0, 1]]),
               "z": np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]])}
-_HELIX_AXIS = {"z": _EYE, "x": np.array([[0.0, 0, 1], [0, 1, 0], [-1, 0, 0]]),
-               "y": np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])}
+_AXIS = {"z": _EYE, "x": np.array([[0.0, 0, 1], [0, 1, 0], [-1, 0, 0]]),  # helix, cylinder
+         "y": np.array([[1.0, 0, 0], [0, 0, 1], [0, -1, 0]])}
 
 
 @dataclass(frozen=True)
@@ -146,10 +135,10 @@ def build_formation(spec: FormationSpec, n: int, geofence: Geofence, r_min: floa
     rotation = _rotation(name, spec)
     params = dict(spec.params)
     if not any(key in params for key in SIZE_PARAMS[name]):
-        params.update(_default_size(spec, name, n, rotation, geofence, notes))
+        params.update(default_size(spec, name, n, rotation, geofence, notes))
     if name == "grid":
         notes.extend(_grid_notes(n, params))
-    local = _generate(name, n, params) @ rotation.T
+    local = generate(name, n, params) @ rotation.T
     points = _place(spec, name, local, params, geofence, notes, warnings)
     warnings.extend(_fence_warnings(points, geofence))
     spacing = min_spacing(points)
@@ -158,14 +147,6 @@ def build_formation(spec: FormationSpec, n: int, geofence: Geofence, r_min: floa
                         f"{r_min:.2f} m: the safety filter will keep drones apart and some "
                         "may stop short of their goals")
     return Formation(points, tuple(notes), tuple(warnings), spacing)
-
-
-def min_spacing(points: np.ndarray) -> float:
-    """Smallest distance between two of ``points`` (n, 3) m; inf when n < 2 (KD-tree)."""
-    if len(points) < 2:
-        return math.inf
-    distances, _ = cKDTree(points).query(points, k=2)
-    return float(distances[:, 1].min())
 
 
 def _check(spec: FormationSpec, name: str, n: int) -> None:
@@ -190,71 +171,13 @@ def _check(spec: FormationSpec, name: str, n: int) -> None:
 def _rotation(name: str, spec: FormationSpec) -> np.ndarray:
     if name == "line":
         return _LINE_AXIS[spec.axis or "y"]
-    if name == "helix":
-        return _HELIX_AXIS[spec.axis or "z"]
+    if name in ("helix", "cylinder"):
+        return _AXIS[spec.axis or "z"]
     if spec.plane == "vertical" and name in FLAT_SHAPES:
         if spec.axis == "z":
             raise PlanRejected("a vertical plane's normal must be horizontal: axis 'x' or 'y'")
         return _VERTICAL[spec.axis or "x"]
     return _EYE
-
-
-def _generate(name: str, n: int, params: dict[str, Any]) -> np.ndarray:
-    try:
-        return SHAPES[name](n, **params)
-    except (ValueError, TypeError) as error:
-        raise PlanRejected(str(error)) from None
-
-
-def _default_size(spec: FormationSpec, name: str, n: int, rotation: np.ndarray,
-                  geofence: Geofence, notes: list[str]) -> dict[str, float]:
-    standard = DEFAULT_SIZES[name]
-    local = _generate(name, n, {**spec.params, **standard}) @ rotation.T
-    spacing = min_spacing(local)
-    grow = DEFAULT_SPACING_M / spacing if 0.0 < spacing < DEFAULT_SPACING_M else 1.0
-    cap = _fence_cap(spec, name, local, geofence)
-    factor = min(grow, cap)
-    sizes = {key: _round_cm(value * factor, up=factor >= grow)
-             for key, value in standard.items()}
-    said = " and ".join(f"{key.replace('_', ' ')} {_m(value)} m" for key, value in sizes.items())
-    if factor < grow:
-        notes.append(f"assumed {said}, the largest that fits in the geofence")
-    elif grow > 1.0:
-        notes.append(f"assumed {said} so neighbours are at least "
-                     f"{_m(DEFAULT_SPACING_M)} m apart")
-    else:
-        notes.append(f"assumed {said}")
-    return sizes
-
-
-def _fence_cap(spec: FormationSpec, name: str, local: np.ndarray, geofence: Geofence) -> float:
-    """Largest scale factor of ``local`` (at the standard size) that fits in the fence."""
-    lo, hi = local.min(axis=0), local.max(axis=0)
-    centre = [0.0 if c is None else float(c) for c in spec.center[:2]]
-    m = FENCE_MARGIN_M
-    sides = ((geofence.x_min + m, geofence.x_max - m), (geofence.y_min + m, geofence.y_max - m))
-    caps = [_axis_cap(lo[i], hi[i], centre[i], bounds) for i, bounds in enumerate(sides)]
-    height, band = hi[2] - lo[2], (geofence.min_safe_altitude_m, geofence.z_max - m)
-    z = spec.altitude if spec.altitude is not None else spec.center[2]
-    if height <= 0.0:
-        pass
-    elif z is None:
-        caps.append((band[1] - band[0]) / height)
-    elif spec.altitude is not None and name in BASED_SHAPES:
-        caps.append((band[1] - float(z)) / height)
-    else:
-        caps.append(_axis_cap(lo[2], hi[2], float(z), band))
-    positive = [cap for cap in caps if cap > 0.0]  # a centre outside the fence is warned later
-    return min(positive, default=math.inf)
-
-
-def _axis_cap(lo: float, hi: float, centre: float, bounds: tuple[float, float]) -> float:
-    caps = [math.inf]
-    if hi > 0.0:
-        caps.append((bounds[1] - centre) / hi)
-    if lo < 0.0:
-        caps.append((bounds[0] - centre) / lo)
-    return min(caps)
 
 
 def _grid_notes(n: int, params: dict[str, Any]) -> list[str]:
@@ -320,17 +243,6 @@ def _fence_warnings(points: np.ndarray, geofence: Geofence) -> list[str]:
         warnings.append(f"the lowest goal is at {lowest:.2f} m, below the minimum safe "
                         f"altitude {_m(geofence.min_safe_altitude_m)} m")
     return warnings
-
-
-def _m(length: float) -> str:
-    """A length for a note: at most two decimals, always one ("2.0", "4.79")."""
-    return str(round(float(length), 2))
-
-
-def _round_cm(length: float, up: bool) -> float:
-    """``length`` m rounded to whole centimetres, up or down (ignoring float noise)."""
-    cm = length * 100.0
-    return (math.ceil(cm - 1e-6) if up else math.floor(cm + 1e-6)) / 100.0
 
 
 def _plain(value: Any) -> Any:

@@ -1,9 +1,10 @@
-"""Solid formation shapes in a local frame: sphere, cube, tree (cone), pyramid, helix.
+"""Solid formation shapes in a local frame: sphere, cube, tree (cone), pyramid, helix,
+cylinder, torus, tetrahedron and octahedron.
 
 The generators follow `skysim.formations.shapes` (whose ``SHAPES`` lists them all):
-``shape(n, **params) -> (n, 3)`` float64 points in metres for any ``n >= 1``; sphere, cube
-and helix are centred on the centre their radius or side refers to, tree and pyramid on
-their axis with the bottom at ``z = -height / 2``.
+``shape(n, **params) -> (n, 3)`` float64 points in metres for any ``n >= 1``; sphere, cube,
+helix, cylinder, torus and octahedron are centred on the centre their radius or side refers
+to, tree, pyramid and tetrahedron on their axis with the bottom at ``z = -height / 2``.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from skysim.formations.primitives import (
     apportion,
     count,
     cube_lattice,
+    edges,
     outline,
     positive,
     regular,
@@ -135,6 +137,87 @@ def helix(n: int, radius: float = 1.5, height: float = 3.0, turns: float = 2.0) 
     theta = 2.0 * math.pi * turns * t
     return np.column_stack([radius * np.cos(theta), radius * np.sin(theta),
                             height * (t - 0.5)])
+
+
+def cylinder(n: int, radius: float = 1.5, height: float = 3.0,
+             rings: int | None = None) -> np.ndarray:
+    """Stacked horizontal rings of ``radius`` m about Z, from ``z = -height/2`` to ``+height/2``.
+
+    rings: how many (default: ring gaps close to drone gaps, at least 2 when n >= 2, so the
+    bottom and top are both drawn); evenly spaced in height, bottom ring first. The drones
+    are shared out equally (the lower rings get the spare ones), evenly spaced on each
+    ring from +X, every other ring turned half a step; every point is exactly ``radius`` m
+    from the Z axis.
+    """
+    n, radius, height = count(n), positive("radius", radius), positive("height", height)
+    if rings is None:
+        k = round((1.0 + math.sqrt(1.0 + 4.0 * n * height / (2.0 * math.pi * radius))) / 2.0)
+        rings = 1 if n == 1 else min(n, max(2, k))
+    rings = whole("rings", rings)
+    if rings > n:
+        raise ValueError(f"a cylinder of {rings} rings needs at least {rings} drones, "
+                         f"the swarm has {n}")
+    counts = n // rings + (np.arange(rings) < n % rings)
+    ring = np.repeat(np.arange(rings), counts)
+    k = np.arange(n) - np.repeat(np.cumsum(counts) - counts, counts)
+    theta = 2.0 * math.pi * (k + 0.5 * (ring % 2)) / counts[ring]
+    z = height * (ring / (rings - 1) - 0.5) if rings > 1 else np.zeros(n)
+    return np.column_stack([radius * np.cos(theta), radius * np.sin(theta), z])
+
+
+def torus(n: int, major_radius: float = 2.0, minor_radius: float = 0.5) -> np.ndarray:
+    """``n`` points spread evenly over a torus about Z (lying flat, a ring doughnut).
+
+    major_radius: from the Z axis to the tube's centre-line, m; minor_radius: the tube's, m
+    (below the major radius). The tube is cut into about ``sqrt(n * minor / major)`` circles
+    of constant tube angle (the first the outer equator), drones shared out in proportion
+    to their circumference, so the density is even; every point is exactly
+    ``minor_radius`` from the tube's centre-line.
+    """
+    n, big, small = count(n), positive("major_radius", major_radius), positive(
+        "minor_radius", minor_radius)
+    if small >= big:
+        raise ValueError(f"a torus's minor radius ({small:g} m) must be below its major "
+                         f"radius ({big:g} m)")
+    k = min(n, max(1, round(math.sqrt(n * small / big))))
+    v = 2.0 * math.pi * np.arange(k) / k
+    counts = apportion(n, big + small * np.cos(v))
+    ring = np.repeat(np.arange(k), counts)
+    i = np.arange(n) - np.repeat(np.cumsum(counts) - counts, counts)
+    u = 2.0 * math.pi * (i + 0.5 * (ring % 2)) / np.maximum(counts[ring], 1)
+    rho = big + small * np.cos(v[ring])
+    return np.column_stack([rho * np.cos(u), rho * np.sin(u), small * np.sin(v[ring])])
+
+
+def tetrahedron(n: int, side: float = 2.0) -> np.ndarray:
+    """A regular tetrahedron of edge ``side`` m, a face flat at the bottom.
+
+    Centred like the pyramid: on its vertical axis, bottom at ``z = -h/2`` and apex at
+    ``+h/2``, h = side × sqrt(2/3) its height. The 4 vertices first (the base's,
+    counter-clockwise from +X, then the apex on +Z; n < 4: the first n), the other drones
+    shared out evenly over the 6 edges, each edge cut into equal steps (`edges`).
+    """
+    n, side = count(n), positive("side", side)
+    half = side * math.sqrt(2.0 / 3.0) / 2.0
+    base = np.column_stack([regular(3, side / math.sqrt(3.0), 0.0), np.full(3, -half)])
+    vertices = np.vstack([base, [0.0, 0.0, half]])
+    return edges(vertices, np.array([(0, 1), (1, 2), (2, 0), (0, 3), (1, 3), (2, 3)]), n)
+
+
+_OCTAHEDRON_EDGES = np.array([(a, b) for a in range(6) for b in range(a + 1, 6)
+                              if b != a + 1 or a % 2])
+"""Vertex pairs of the octahedron's 12 edges (all but the opposite pairs 0-1, 2-3, 4-5)."""
+
+
+def octahedron(n: int, side: float = 2.0) -> np.ndarray:
+    """A regular octahedron of edge ``side`` m, its vertices on the axes, centred on 0.
+
+    The 6 vertices first (+X, −X, +Y, −Y, +Z, −Z; n < 6: the first n, so 4 is the middle
+    square), the other drones shared out evenly over the 12 edges, each cut into equal steps.
+    """
+    n, half = count(n), positive("side", side) / math.sqrt(2.0)
+    vertices = half * np.vstack([np.eye(3), -np.eye(3)])[[0, 3, 1, 4, 2, 5]]
+    return edges(vertices, _OCTAHEDRON_EDGES, n)
 
 
 cone = tree
