@@ -228,8 +228,12 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         raise InvalidInput("give either TEXT or --scenario, not both")
     if args.scenario:
         return load_scenario(args.scenario)
+    from skysim.planners.offline.sequence import split_steps
+
     text = _command_text(args.text)
-    return Scenario(text, (Step(text),))
+    steps = split_steps(text)
+    return Scenario(text, tuple(Step(step) for step in steps) if len(steps) > 1
+                    else (Step(text),))
 
 
 def _swarm(args: argparse.Namespace, config, scenario_drones: int | None

@@ -9,7 +9,7 @@ def test_latency_rows_count_samples_and_refusals(tmp_path):
     rows = measure_latency(OfflinePlanner(), commands, [3, 40], repeats=2)
     assert [r["drones"] for r in rows] == [3, 40]
     assert all(r["samples"] == 4 for r in rows)
-    assert rows[0]["refused"] == 0 and rows[1]["refused"] == 2  # 30 places, 40 drones
+    assert rows[0]["refused"] == 2 and rows[1]["refused"] == 2  # 30 places, 3 or 40 drones
     assert all(0 < r["p50_ms"] <= r["p90_ms"] <= r["max_ms"] for r in rows)
     assert rows[0]["paper_mean_s"] == 34.0 and rows[1]["paper_mean_s"] is None
     table = latency_markdown(rows)

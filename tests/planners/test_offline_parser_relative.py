@@ -187,7 +187,7 @@ def test_relative_notes(text, note):
 @pytest.mark.parametrize(("text", "message"), [
     ("move 2 m", "which way"), ("go away", "which way"), ("rotate the formation", "how much"),
     ("turn off the lights", "how much"), ("resize the formation", "how much"),
-    ("shrink by 2 m", "cannot scale by a length"), ("shrink by 150%", "positive"),
+    ("shrink by 2 m", "but not of what"), ("shrink by 150%", "positive"),
     ("expand and shrink", "both grow and shrink"),
     ("rotate 90 degrees clockwise and counterclockwise", "both clockwise"),
     ("climb to -3 m", "positive"),

@@ -52,7 +52,7 @@ def test_chained_commands_are_refused(text):
 
 @pytest.mark.parametrize("text", [
     "form a 2 m by 3 m grid", "move north 2 m", "form a circle of radius 2 m facing north",
-    "make a circle with the drones 1 m apart", "__import__('os').system('ls')",
+    "make a circle with the drones apart", "__import__('os').system('ls')",
     "{{7*7}}", "' OR 1=1 --", "\x00\x01\x02", "🚁🚁🚁",
 ])
 def test_unsupported_or_hostile_commands_are_refused(text):

@@ -36,7 +36,7 @@ def _number(value: float) -> str:
 
 def _shape(spec: dict[str, Any]) -> str:
     params = spec.get("params") or {}
-    said = [f"{key.replace('_deg', '').replace('_', ' ')} {_param(key, value)}"
+    said = [f"{key.replace('_deg', '').replace('_', ' ')} {_param(key.rstrip('i'), value)}"
             for key, value in params.items()]
     text = f"a {spec.get('shape', 'formation')}"
     if said:
@@ -54,6 +54,8 @@ def _shape(spec: dict[str, Any]) -> str:
 def _param(key: str, value: Any) -> str:
     if isinstance(value, str):
         return value
+    if isinstance(value, list | tuple):
+        return " and ".join(_param(key, v) for v in value)
     unit = _UNITS.get(key, " m")
     return f"{_number(float(value))}{unit}"
 

@@ -56,8 +56,10 @@ def check_intent(scan: Scan) -> None:
     polite = _polite_request(scan)
     question = None if polite else _question_word(scan)
     if question is not None:
-        raise NotFlown(f"'{scan.text.strip()}' is a question, not a command: nothing is "
-                       "flown", "question", question)
+        said = " ".join(scan.text.split())
+        said = said if len(said) <= 80 else said[:77] + "..."
+        raise NotFlown(f"'{said}' is a question, not a command: nothing is flown",
+                       "question", question)
     negation = next((t.text for t in scan.tokens if t.text in NEGATIONS), None)
     if negation is not None:
         raise NotFlown(f"not flown: '{negation}' forbids or negates the motion, so nothing "

@@ -70,23 +70,32 @@ SHAPE_WORDS: dict[str, str] = {
     "triangle": "triangle", "triangular": "triangle",
     "square": "square",
     "circle": "circle", "ring": "circle", "circular": "circle",
+    "rectangle": "rectangle", "rectangular": "rectangle", "oblong": "rectangle",
+    "ellipse": "ellipse", "oval": "ellipse", "elliptical": "ellipse",
+    "concentric rings": "rings", "concentric circles": "rings", "rings": "rings",
+    "concentric": "rings", "circles": "rings",
+    "arc": "arc", "semicircle": "arc", "half circle": "arc", "semi circle": "arc",
+    "heart": "heart", "letter": "letter", "letters": "letter", "digit": "letter",
+    "digits": "letter", "cylinder": "cylinder", "cylindrical": "cylinder", "tube": "cylinder",
+    "torus": "torus", "donut": "torus", "doughnut": "torus", "tetrahedron": "tetrahedron",
+    "tetrahedral": "tetrahedron", "octahedron": "octahedron", "octahedral": "octahedron",
+    "column": "line", "number": "letter", "word": "letter",
 }
 # Adjectives that say nothing beyond the shape itself ("a regular hexagon").
 SHAPE_ADJECTIVES = {"regular", "equilateral", "perfect", "even", "evenly", "uniform",
                     "uniformly", "neat", "nice", "proper", "symmetric", "symmetrical",
                     "spaced", "distributed"}
 # When a command names several shapes ("square pyramid", "square grid"), the first here wins.
-SHAPE_PRIORITY = ("tree", "pyramid", "helix", "cube", "sphere", "grid", "star", "polygon",
-                  "v", "line", "triangle", "square", "circle")
+SHAPE_PRIORITY = ("tree", "pyramid", "helix", "cylinder", "torus", "tetrahedron", "octahedron",
+                  "cube", "sphere", "grid", "star", "polygon", "rings", "rectangle", "ellipse",
+                  "heart", "letter", "arc", "v", "line", "triangle", "square", "circle")
 POLYGON_SIDES = {"pentagon": 5, "hexagon": 6, "heptagon": 7, "septagon": 7, "octagon": 8,
                  "nonagon": 9, "enneagon": 9, "decagon": 10, "hendecagon": 11,
                  "dodecagon": 12, "pentagram": 5}
-TALL_SHAPES = {"tree", "pyramid", "helix"}
+TALL_SHAPES = {"tree", "pyramid", "helix", "cylinder"}
 # Shape names the planner knows it cannot fly; refused with a pointer to what works.
 UNSUPPORTED_SHAPES = {
-    "rectangle", "oval", "ellipse", "heart", "torus", "donut", "doughnut", "cylinder",
-    "tetrahedron", "octahedron", "dodecahedron", "icosahedron", "prism", "hemisphere",
-    "dome", "letter", "word", "smiley", "arrow", "cross", "crescent", "moon", "infinity",
+    "dodecahedron", "icosahedron", "prism", "hemisphere", "dome", "smiley", "arrow", "cross", "crescent", "moon", "infinity",
     "wave", "sine", "zigzag", "rhombus", "diamond", "trapezoid", "parallelogram",
 }
 
@@ -101,10 +110,11 @@ CUBE_MODES = {
 # Words that label the quantity right after them ("radius of 2 m", "spacing 1 m").
 PREFIX_ROLES: dict[str, str] = {
     "inner radius": "inner_radius", "outer radius": "outer_radius",
-    "base radius": "base_radius", "base width": "base", "base side": "base",
+    "tube radius": "minor_radius", "minor radius": "minor_radius", "major radius": "radius",
+    "depth": "depth", "base radius": "base_radius", "base width": "base", "base side": "base",
     "side length": "side", "edge length": "side", "side lengths": "side",
     "flight level": "altitude", "distance between": "spacing", "opening angle": "angle",
-    "radius": "radius", "radii": "radius", "r": "radius",
+    "radius": "radius", "radii": "radius", "r": "radius", "h": "altitude", "alt": "altitude",
     "diameter": "diameter", "width": "extent", "size": "extent", "span": "extent",
     "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "spacing": "spacing", "spaced": "spacing", "gap": "spacing", "gaps": "spacing",
@@ -123,8 +133,12 @@ POSTFIX_ROLES: dict[str, str] = {
     "radius": "radius", "diameter": "diameter", "across": "extent", "wide": "extent",
     "width": "extent", "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "apart": "spacing", "spacing": "spacing", "gap": "spacing", "between": "spacing",
+    "gaps": "spacing", "from each neighbour": "spacing", "from each neighbor": "spacing",
+    "from each other": "spacing", "from one another": "spacing",
+    "between neighbours": "spacing", "between neighbors": "spacing",
     "separation": "spacing", "long": "length", "length": "length",
-    "wide base": "base", "base": "base", "tall": "tall", "high": "height", "height": "height", "altitude": "altitude",
+    "wide base": "base", "base": "base", "tall": "tall", "high": "height", "deep": "depth",
+    "depth": "depth", "height": "height", "altitude": "altitude",
     "above": "altitude", "up": "altitude", "elevation": "altitude",
     "angle": "angle",
 }
@@ -135,6 +149,7 @@ COUNT_NOUNS: dict[str, str] = {
     "turns": "turns", "turn": "turns", "loops": "turns", "revolutions": "turns",
     "tiers": "tiers", "tier": "tiers", "levels": "tiers", "layers": "tiers",
     "rows": "rows", "row": "rows", "columns": "cols", "column": "cols", "cols": "cols",
+    "rings": "rings", "circles": "rings", "ring": "rings",
     "drones": "drones", "drone": "drones", "uavs": "drones", "agents": "drones",
     "quadrotors": "drones", "quadcopters": "drones", "copters": "drones",
 }
@@ -150,7 +165,9 @@ DEFAULT_ROLE = {
     "circle": "radius", "sphere": "radius", "polygon": "radius", "star": "outer_radius",
     "helix": "radius", "cube": "side", "square": "side", "triangle": "side",
     "line": "length", "grid": "spacing", "tree": "height", "pyramid": "base",
-    "v": "spacing",
+    "v": "spacing", "rectangle": "length", "ellipse": "extent", "rings": "radius",
+    "arc": "radius", "heart": "extent", "letter": "height", "cylinder": "radius",
+    "torus": "radius", "tetrahedron": "side", "octahedron": "side",
 }
 
 # ---------------------------------------------------------------- placement
@@ -168,6 +185,7 @@ CENTRE_LEADS = ("centered at", "centred at", "centered on", "centred on", "cente
 PLANES = {
     "vertical": "vertical", "vertically": "vertical", "upright": "vertical",
     "standing up": "vertical", "stood up": "vertical", "on its side": "vertical",
+    "standing upright": "vertical", "standing": "vertical",
     "horizontal": "horizontal", "horizontally": "horizontal", "flat": "horizontal",
     "lying flat": "horizontal", "lying down": "horizontal",
 }
@@ -200,7 +218,7 @@ ACTION_VERBS: dict[str, str] = {
     "rotate": "rotate", "turn": "rotate", "spin": "rotate", "yaw": "rotate",
     "revolve": "rotate", "twist": "rotate",
     "scale": "scale", "expand": "scale", "grow": "scale", "enlarge": "scale",
-    "shrink": "scale", "contract": "scale", "spread": "scale", "tighten": "scale",
+    "shrink": "scale", "contract": "scale", "stretch": "scale", "scoot": "move", "spread": "scale", "tighten": "scale",
     "resize": "scale", "double": "scale", "halve": "scale", "triple": "scale",
     "widen": "scale", "compress": "scale", "inflate": "scale", "increase": "scale",
     "reduce": "scale", "decrease": "scale",
@@ -218,11 +236,14 @@ ACTION_VERBS: dict[str, str] = {
 ACTION_PHRASES: dict[str, str] = {
     "come together": "converge", "single point": "converge", "one point": "converge",
     "same point": "converge", "same spot": "converge", "same place": "converge",
-    "bunch up": "converge", "close in": "converge",
+    "bunch up": "converge",
     "directly opposite": "swap", "change places": "swap", "switch places": "swap",
     "swap places": "swap", "trade places": "swap", "switch positions": "swap",
     "switch spots": "swap", "switch sides": "swap", "change positions": "swap",
     "touch down": "land", "set down": "land", "come down and land": "land",
+    "to the ground": "land", "on the ground": "land", "down to the ground": "land",
+    "opposite side": "swap", "point opposite": "swap", "pull in": "scale", "close in": "scale",
+    "scoot over": "move",
     "take off": "takeoff", "lift off": "takeoff", "liftoff": "takeoff",
     "go home": "home", "come home": "home", "fly home": "home", "head home": "home",
     "back home": "home", "return home": "home", "to the start": "home",
@@ -240,9 +261,10 @@ ACTION_PHRASES: dict[str, str] = {
     "hold position": "hold", "in place": "hold", "where you are": "hold",
     "stand still": "hold", "stay put": "hold",
 }
-GROW_WORDS = ("expand", "grow", "enlarge", "spread", "spread out", "widen", "looser", "bigger", "larger", "wider",
+GROW_WORDS = ("expand", "grow", "enlarge", "spread", "spread out", "widen", "looser", "stretch", "bigger", "larger", "wider",
               "inflate", "scale up", "increase")
 SHRINK_WORDS = ("shrink", "contract", "tighten", "smaller", "tighter", "compress", "narrower",
+                "pull in", "close in",
                 "scale down", "reduce", "decrease")
 MULTIPLIER_WORDS = {"double": 2.0, "twice": 2.0, "triple": 3.0, "thrice": 3.0,
                     "halve": 0.5}

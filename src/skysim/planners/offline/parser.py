@@ -30,7 +30,8 @@ from skysim.planners.readback import describe
 
 _SHAPE_PHRASES = sorted(lx.SHAPE_WORDS, key=lambda p: -len(p.split()))
 _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "hover",
-                "hovering", "threedim", "on"}
+                "hovering", "threedim", "on", "spread", "distribute", "lay", "space", "go",
+                "outline", "perimeter", "keep", "spell", "write", "draw", "display", "show"}
 """Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
 _NEW_MARKERS = {"a", "an", "into", "in", "as", "of", *lx.FORM_VERBS}
 
@@ -129,8 +130,11 @@ def find_shapes(words: Scan) -> list[ShapeMention]:
 
 def _not_a_shape(words: Scan, i: int, phrase: str) -> bool:
     """"5 row(s)" is a count, "cubic lattice" a cube."""
-    if phrase == "row" and i > 0 and words.tokens[i - 1].value is not None:
+    if phrase in ("row", "column") and i > 0 and words.tokens[i - 1].value is not None:
         return True
+    if phrase == "number":  # "the number 2" is a digit; "the number of drones" is not
+        nxt = words.tokens[i + 1] if i + 1 < len(words.tokens) else None
+        return nxt is None or nxt.value is None
     return phrase == "lattice" and words.word(i - 1) in ("cube", "cubic")
 
 

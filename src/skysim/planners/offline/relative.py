@@ -24,7 +24,7 @@ _DIR_FILLERS = {"by", "of", "the", "to", "a", "an", "about", "roughly", "exactly
                 "another", "further", "more", "farther", "extra", "its", "your", "along",
                 "in", "on", "swarm", "formation", "drones", "group", "everyone", "all", "them",
                 "it", "fleet", "whole", "entire", "shape", "towards", "toward"}
-MEASURES = {"radius": "radius", "radii": "radius", "diameter": "diameter", "wider": "width",
+MEASURES = {"length": "width", "distance": "spacing", "radius": "radius", "radii": "radius", "diameter": "diameter", "wider": "width",
             "narrower": "width", "width": "width", "wide": "width", "across": "width",
             "spacing": "spacing", "apart": "spacing", "gap": "spacing", "gaps": "spacing",
             "distance between": "spacing", "separation": "spacing", "spread": "width",
@@ -36,6 +36,7 @@ _TARGET_SKIP = {"a", "an", "the", "of", "height", "altitude", "elevation", "leve
                 "flight", "hover", "hovering"}
 _TARGET_WORDS = ("above the ground", "off the ground", "above ground", "altitude", "height",
                  "high", "elevation")
+_FACING_WORDS = {"facing", "face", "faces", "towards", "toward", "pointing", "the"}
 _TARGET_MARKS = {"height", "altitude", "elevation", "level", "new", "flight", "hover",
                  "hovering", "up", "down", "upward", "upwards", "downward", "downwards",
                  "higher", "lower", "to", "at"}
@@ -94,6 +95,9 @@ def find_action(scan: Scan) -> str | None:
     if any(q.bare and any(scan.matches(q.end, c) for c in _SIZE_CUES) for q in scan.quantities):
         found.add("scale")
     action = next((a for a in ACTION_PRIORITY if a in found), None)
+    if action is None and any(scan.quantities) and any(
+            scan.word(i - 1) not in _FACING_WORDS for i, _ in _directions(scan)):
+        return "move"  # "left 2 m", "up 1 m"
     if action == "move" and not _directions(scan) and any(w in MEASURES for w in scan.words()):
         return "scale"  # "set the spacing to 2 m"
     if action == "scale" and scan.words() & {"altitude", "height", "elevation"}:
@@ -106,9 +110,10 @@ _VERB_GROUPS = {"takeoff": {"takeoff", "climb"}, "land": {"land", "descend"},
                 "home": {"home", "move"}, "mirror": {"mirror"},
                 "move": {"move", "climb", "descend"}, "climb": {"move", "climb"},
                 "descend": {"move", "descend"}, "hold": {"hold"}, "rotate": {"rotate"},
-                "scale": {"scale", "move"}, "swap": {"swap"}, "converge": {"converge", "move"}}
+                "scale": {"scale", "move"}, "swap": {"swap", "move"}, "converge": {"converge", "move"}}
 _ACTION_WORDS = {
-    "swap": ("opposite", "across", "directly", "partner", "counterpart",
+    "swap": ("opposite", "across", "directly", "partner", "counterpart", "whoever",
+             "through the middle", "through the centre", "through the center", "middle",
              "other side", "far side", "opposite side"),
     "converge": ("point", "spot", "single", "one", "together", "centre", "center", "same",
                  "middle", "common"),
@@ -342,7 +347,10 @@ def _angle(scan: Scan, notes: list[str]) -> float:
         if q.dim in ("angle", "turn"):
             scan.use_quantity(q)
             return q.value * (360.0 if q.dim == "turn" else 1.0)
-    if scan.has("turn around") or scan.has("turn round") or scan.has("about face"):
+    if scan.has("turn around") or scan.has("turn round") or scan.has("about face") or (
+            scan.words() & {"turn", "spin", "rotate"} and scan.words() & {"around", "round"}):
+        scan.use_phrase("around")
+        scan.use_phrase("round")
         return 180.0
     bare = next((q for q in scan.quantities if q.bare), None)
     if bare is not None:
@@ -361,9 +369,17 @@ def _scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
     shrink = any(scan.has(w) for w in lx.SHRINK_WORDS)
     if grow and shrink:
         raise CommandNotUnderstood("asked to both grow and shrink the formation")
-    length = next((q for q in scan.quantities if q.dim == "length"), None)
+    measured = any(w in MEASURES for w in scan.words())
+    length = next((q for q in scan.quantities if q.dim == "length"
+                   or (measured and q.bare and not _multiplier(scan))), None)
     if length is not None:
         return _resize_to(scan, length, grow, shrink)
+    for word in MEASURES:  # "halve the radius": every size scales alike
+        scan.use_phrase(word)
+    for phrase in ("a bit", "a little", "slightly", "a touch"):
+        if scan.use_phrase(phrase) and (grow or shrink):
+            notes.append(f"read '{phrase}' as {'growing' if grow else 'shrinking'} by 25 %")
+            return RelativeSpec("scale", factor=1.25 if grow else 0.8)
     factor = _factor(scan, grow, shrink, notes)
     if not factor > 0:
         raise CommandNotUnderstood(f"the scale factor must be positive, got {factor:g}")
@@ -396,6 +412,11 @@ def _factor(scan: Scan, grow: bool, shrink: bool, notes: list[str]) -> float:
                                "'scale by 2', 'twice as big' or 'shrink by 50%'")
 
 
+def _multiplier(scan: Scan) -> bool:
+    return any(word in scan.words() for word in lx.MULTIPLIER_WORDS) or any(
+        scan.matches(q.end, "times") for q in scan.quantities)
+
+
 def _resize_to(scan: Scan, q: Quantity, grow: bool, shrink: bool) -> RelativeSpec:
     """"increase the radius to 3 m", "make the circle 1 m wider", "set the spacing to 2 m"."""
     measure = next((m for word, m in MEASURES.items() if scan.use_phrase(word)), None)
@@ -423,9 +444,16 @@ def _convergence(scan: Scan, notes: list[str]) -> RelativeSpec:
         notes.append("converging on the swarm's current centroid")
         return RelativeSpec("converge")
     scan.use(*match.tokens, *match.used)
+    point = match.point
+    if point[2] is None:  # "gather round the point (2, 1) at 2 m"
+        height = next((q for q in scan.quantities if q.dim == "length" and q.start not in
+                       scan.used and scan.word(q.start - 1) == "at"), None)
+        if height is not None:
+            scan.use_quantity(height)
+            point = (point[0], point[1], height.value)
     if match.note:
         notes.append(match.note)
-    return RelativeSpec("converge", point=match.point)
+    return RelativeSpec("converge", point=point)
 
 
 def _length(q: Quantity, name: str, allow_zero: bool = False, signed: bool = False) -> float:

@@ -157,6 +157,51 @@ def _token_matches(scan: Scan, i: int, word: str) -> bool:
     return scan.word(i) == word
 
 
+@dataclass(frozen=True)
+class RangeMatch:
+    """A height range written in the command: "from 1 m up to 4 m", "between 1.5 and 3.5 m".
+
+    low, high: m; tokens: every token of the phrase (numbers, units, "from", "to", ...).
+    """
+
+    low: float
+    high: float
+    tokens: frozenset[int]
+
+
+_RANGE_LEADS = {"from": ("to", "up to", "until"), "between": ("and",)}
+_RANGE_WORDS = {"rising", "climbing", "going", "ranging", "running", "spanning", "stretching",
+                "reaching", "heights", "height", "in height", "up", "high"}
+
+
+def find_range(scan: Scan) -> RangeMatch | None:
+    """The first "from A to B" / "between A and B" of two lengths (or bare numbers)."""
+    for lead, joins in _RANGE_LEADS.items():
+        for i in scan.find(lead):
+            low = _coordinate(scan.quantity_at(i + 1))
+            if low is None:
+                continue
+            for join in joins:
+                size = len(join.split())
+                high = _coordinate(scan.quantity_at(low.end + size))
+                if scan.matches(low.end, join) and high is not None:
+                    unit_given = low.dim == "length" or high.dim == "length"
+                    if unit_given and low.value != high.value:
+                        return _range(scan, i, low, high)
+    return None
+
+
+def _range(scan: Scan, i: int, low: Quantity, high: Quantity) -> RangeMatch:
+    tokens = set(range(i, high.end))
+    for j in (i - 1, i - 2, high.end, high.end + 1):
+        if scan.word(j) in _RANGE_WORDS or scan.word(j) in ("in", "of"):
+            tokens.add(j)
+    if scan.word(i + 1 + (low.end - low.start)) == "up":
+        tokens.add(low.end)
+    a, b = sorted((low.value, high.value))
+    return RangeMatch(a, b, frozenset(tokens))
+
+
 def find_grid(scan: Scan) -> tuple[list[int], frozenset[int]]:
     """Counts written "5 by 6" (or "5x6", "3x3x3"): the counts and the quantities used."""
     for q in scan.quantities:
@@ -205,6 +250,8 @@ def _count(scan: Scan, q: Quantity) -> str | None:
         return "turns"
     if q.bare and scan.word(q.end) in lx.COUNT_NOUNS:
         return lx.COUNT_NOUNS[scan.word(q.end)]
+    if q.bare and scan.word(q.end) == "concentric" and scan.word(q.end + 1) in lx.COUNT_NOUNS:
+        return "rings"  # "two concentric rings"
     if q.bare and scan.word(q.end) == "of" and scan.word(q.end + 1) in ("you", "us", "them"):
         return "drones"  # "the eight of you"
     return None

@@ -14,35 +14,10 @@ from skysim.errors import CommandNotUnderstood
 from skysim.formations.layout import FormationSpec
 from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.quantities import Quantity, Scan
-from skysim.planners.offline.roles import Bound, bind, find_grid, find_point
+from skysim.planners.offline.roles import Bound, bind, find_grid, find_point, find_range
+from skysim.planners.offline.shape_extras import add_ring_radius, read_dimensions, read_text
+from skysim.planners.offline.shape_tables import COUNT_PARAMS, PARAM_MAP
 
-# role -> (parameter, factor) per shape; roles missing here do not apply to that shape
-_RADIAL = {"radius": ("radius", 1.0), "diameter": ("radius", 0.5), "extent": ("radius", 0.5)}
-_OUTLINE = {**_RADIAL, "side": ("side", 1.0), "extent": ("side", 1.0)}
-PARAM_MAP: dict[str, dict[str, tuple[str, float]]] = {
-    "circle": _RADIAL,
-    "sphere": _RADIAL,
-    "polygon": {**_RADIAL, "side": ("side", 1.0), "sides": ("sides", 1.0)},
-    "triangle": _OUTLINE,
-    "square": _OUTLINE,
-    "star": {"radius": ("outer_radius", 1.0), "outer_radius": ("outer_radius", 1.0),
-             "diameter": ("outer_radius", 0.5), "extent": ("outer_radius", 0.5),
-             "inner_radius": ("inner_radius", 1.0), "points": ("points", 1.0)},
-    "line": {"length": ("length", 1.0), "extent": ("length", 1.0),
-             "spacing": ("spacing", 1.0)},
-    "grid": {"spacing": ("spacing", 1.0), "rows": ("rows", 1.0), "cols": ("cols", 1.0)},
-    "cube": {"side": ("side", 1.0), "extent": ("side", 1.0), "diameter": ("side", 1.0),
-             "radius": ("side", 2.0), "length": ("side", 1.0)},
-    "tree": {"height": ("height", 1.0), "base_radius": ("base_radius", 1.0),
-             "radius": ("base_radius", 1.0), "diameter": ("base_radius", 0.5),
-             "extent": ("base_radius", 0.5), "base": ("base_radius", 0.5),
-             "tiers": ("tiers", 1.0)},
-    "pyramid": {"base": ("base", 1.0), "side": ("base", 1.0), "extent": ("base", 1.0),
-                "height": ("height", 1.0), "tiers": ("layers", 1.0)},
-    "helix": {**_RADIAL, "height": ("height", 1.0), "turns": ("turns", 1.0)},
-    "v": {"spacing": ("spacing", 1.0), "angle": ("angle_deg", 1.0)},
-}
-COUNT_PARAMS = {"sides", "points", "rows", "cols", "tiers", "layers"}
 _PLANE_NAMES = {"xy": ("horizontal", None), "yx": ("horizontal", None),
                 "xz": ("vertical", "y"), "zx": ("vertical", "y"),
                 "yz": ("vertical", "x"), "zy": ("vertical", "x")}
@@ -58,6 +33,8 @@ class ShapeDraft:
     center: tuple[float | None, float | None, float | None] = (None, None, None)
     altitude: float | None = None
     drones: int | None = None
+    vertical: bool = False
+    """A line that stands up (its heights were given as a range)."""
     notes: list[str] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
 
@@ -78,11 +55,19 @@ def parse_shape(scan: Scan, shape: str, word: str) -> tuple[FormationSpec, Shape
         draft.params["points" if shape == "star" else "sides"] = lx.POLYGON_SIDES[word]
     used = _read_centre(scan, draft)
     used |= _read_grid(scan, draft)
+    used |= _read_range(scan, draft)
+    if shape == "letter":
+        used |= read_text(scan, draft)
+    if shape in ("tetrahedron", "octahedron"):
+        for phrase in ("vertices only", "only the vertices", "only", "vertices", "corners"):
+            scan.use_phrase(phrase)
     for bound in _ordered(bind(scan, used)):
         if _apply(draft, bound):
             bound.use(scan)
     _check_required(draft)
     plane, axis = _orientation(scan, shape)
+    if draft.vertical:
+        axis = "z"
     if shape == "cube":
         _cube_mode(scan, draft)
     spec = FormationSpec(shape, dict(draft.params), draft.center, draft.altitude, plane, axis)
@@ -100,13 +85,38 @@ def _read_centre(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
     return match.used
 
 
+def _read_range(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
+    """"a tree from 1 m up to 4 m": base and height; "a sphere between 1 and 4 m": its size."""
+    found = find_range(scan)
+    if found is None:
+        return frozenset()
+    span = found.high - found.low
+    if draft.shape in ("tree", "pyramid", "helix", "cylinder", "tetrahedron"):
+        draft.altitude = found.low
+        draft.set("height", span)
+    elif draft.shape in ("sphere", "cube", "octahedron"):
+        draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
+        draft.set("radius" if draft.shape == "sphere" else "side",
+                  span / 2 if draft.shape == "sphere" else span)
+    elif draft.shape == "line":
+        draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
+        draft.set("length", span)
+        draft.vertical = True
+    else:
+        raise CommandNotUnderstood(f"understood a {draft.shape} spanning heights from "
+                                   f"{found.low:g} m to {found.high:g} m, but a {draft.shape} "
+                                   "lies at one height; a range needs a tall shape (line, "
+                                   "helix, cylinder, tree, pyramid, sphere)")
+    draft.notes.append(f"read 'from {found.low:g} m to {found.high:g} m' as the heights it "
+                       "spans")
+    scan.use(*found.tokens)
+    return frozenset(i for i in found.tokens)
+
+
 def _read_grid(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
-    for q in scan.quantities:
-        if q.dim == "length" and scan.word(q.end) == "by" and scan.quantity_at(q.end + 1):
-            raise CommandNotUnderstood(
-                f"understood a {draft.shape} of {q.value:g} m by ... but an overall size is "
-                "not supported; give rows and columns and a spacing (e.g. 'a 5x6 grid 1 m "
-                "apart')")
+    sizes = read_dimensions(scan, draft)
+    if sizes:
+        return sizes
     counts, used = find_grid(scan)
     if not counts:
         return frozenset()
@@ -165,6 +175,8 @@ def _unlabelled(draft: ShapeDraft, q: Quantity) -> bool:
     """An unlabelled length is the shape's main size, once; False when it cannot be."""
     role = lx.DEFAULT_ROLE[draft.shape]
     key = PARAM_MAP[draft.shape][role][0]
+    if draft.shape == "rings" and key in draft.params and q.dim in (None, "length"):
+        return add_ring_radius(draft, q.value)
     if q.dim not in (None, "length") or key in draft.params:
         return False
     _parameter(draft, role, q)
@@ -194,6 +206,11 @@ def _parameter(draft: ShapeDraft, role: str, q: Quantity) -> None:
 
 
 def _check_required(draft: ShapeDraft) -> None:
+    radii, count = draft.params.get("radii"), draft.params.get("rings")
+    if radii is not None and count is not None:
+        if count != len(radii):
+            raise CommandNotUnderstood(f"{count} rings but {len(radii)} radii given")
+        del draft.params["rings"]
     if draft.shape == "polygon" and "sides" not in draft.params:
         raise CommandNotUnderstood("understood a polygon but not how many sides; say e.g. "
                                    "'an 8-sided polygon' or 'a hexagon'")
@@ -215,9 +232,32 @@ def _orientation(scan: Scan, shape: str) -> tuple[str, str | None]:
                                                "horizontal x-y plane")
                 plane, axis = named_plane, normal
     axis = _axis_word(scan) or axis
+    facing = _facing(scan)
+    if facing is not None and shape != "line":
+        plane, axis = "vertical", facing
     if shape == "line" and axis is None:
         axis = "z" if plane == "vertical" else _line_heading(scan)
     return plane, axis
+
+
+_FACING = {"forward": "x", "forwards": "x", "front": "x", "ahead": "x", "back": "x",
+           "backward": "x", "backwards": "x", "operator": "x", "me": "x", "left": "y",
+           "right": "y", "sideways": "y", "side": "y", "x": "x", "y": "y"}
+
+
+def _facing(scan: Scan) -> str | None:
+    """"facing forward" (normal x), "facing left" (normal y), "perpendicular to the x axis"."""
+    for lead in ("facing", "faces", "face", "perpendicular to", "normal to", "towards"):
+        for i in scan.find(lead):
+            j = i + len(lead.split())
+            j += 1 if scan.word(j) in ("the", "to") else 0
+            if scan.word(j) in _FACING:
+                scan.use_span(i, j + 1)
+                scan.use(*(k for k in (j + 1,) if scan.word(k) in ("axis", "direction")))
+                return _FACING[scan.word(j)]
+    if scan.use_phrase("like a wall") or scan.use_phrase("wall"):
+        return "x"
+    return None
 
 
 def _axis_word(scan: Scan) -> str | None:

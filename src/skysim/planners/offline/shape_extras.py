@@ -1,0 +1,86 @@
+"""Shape wording beyond one labelled number: "4 m by 2 m", "the letter H", two ring radii.
+
+Each reader takes the `Scan` and the shape's draft (``shapes.ShapeDraft``), sets what it
+read and marks the words it used.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from skysim.errors import CommandNotUnderstood
+from skysim.planners.offline.quantities import Quantity, Scan
+
+_BY_PARAMS = {"rectangle": ("length", "width"), "ellipse": ("width", "depth")}
+_TEXT_LEADS = {"letter", "letters", "digit", "digits", "number", "word", "spell", "write",
+               "text"}
+_GLYPHS = set("abcdefghijklmnopqrstuvwxyz0123456789")
+
+
+def read_dimensions(scan: Scan, draft: Any) -> frozenset[int]:
+    """"a rectangle of 4 m by 2 m": two sizes; elsewhere an overall size is refused."""
+    for q in scan.quantities:
+        nxt = scan.quantity_at(q.end + 1)
+        if q.dim != "length" or scan.word(q.end) != "by" or nxt is None:
+            continue
+        if draft.shape not in _BY_PARAMS:
+            raise CommandNotUnderstood(
+                f"understood a {draft.shape} of {q.value:g} m by ... but an overall size is "
+                "not supported; give rows and columns and a spacing (e.g. 'a 5x6 grid 1 m "
+                "apart')")
+        first, second = _BY_PARAMS[draft.shape]
+        draft.set(first, _positive(q))
+        draft.set(second, _positive(nxt))
+        draft.notes.append(f"read '{q.value:g} m by {nxt.value:g} m' as {first} × {second}")
+        scan.use_span(q.start, nxt.end)
+        return frozenset({q.start, nxt.start})
+    return frozenset()
+
+
+def _positive(q: Quantity) -> float:
+    if q.dim not in (None, "length") or not q.value > 0:
+        raise CommandNotUnderstood(f"a size must be a positive length, got {q.value:g}")
+    return q.value
+
+
+def read_text(scan: Scan, draft: Any) -> frozenset[int]:
+    """The characters of "the letter H", "the digit 8", "spell HI" (A–Z, 0–9)."""
+    for i, tok in enumerate(scan.tokens):
+        if tok.text not in _TEXT_LEADS:
+            continue
+        j = i + 1
+        while scan.word(j) in ("the", "a", "an") or scan.word(j) in _TEXT_LEADS:
+            j += 1
+        text, used = _glyphs(scan, j)
+        if text:
+            draft.params["text"] = text.upper()
+            draft.notes.append(f"drawing '{text.upper()}' as block outlines")
+            scan.use(i, *range(i + 1, j), *used)
+            return frozenset(used)
+    raise CommandNotUnderstood("understood letters but not which; say e.g. 'the letter H' or "
+                               "'spell HI' (A–Z and 0–9)")
+
+
+def _glyphs(scan: Scan, j: int) -> tuple[str, list[int]]:
+    tok = scan.tokens[j] if j < len(scan.tokens) else None
+    if tok is None:
+        return "", []
+    if tok.value is not None and float(tok.value).is_integer() and 0 <= tok.value < 1e6:
+        return str(int(tok.value)), [j]
+    if tok.text.isalpha() and len(tok.text) <= 8 and set(tok.text) <= _GLYPHS:
+        original = scan.text.lower()
+        if len(tok.text) == 1 or f" {tok.text}" in f" {original}":
+            return tok.text, [j]
+    return "", []
+
+
+def add_ring_radius(draft: Any, value: float) -> bool:
+    """A second radius for concentric rings: "rings of radius 2 m and 4 m"."""
+    radius = draft.params.pop("radius", None)
+    radii = list(draft.params.pop("radii", ()) or ([] if radius is None else [radius]))
+    if not radii or value in radii:
+        if radius is not None:
+            draft.params["radius"] = radius
+        return False
+    draft.params["radii"] = tuple(sorted([*radii, value]))
+    return True
