@@ -88,6 +88,8 @@ class FormationSpec:
     altitude: "at height h", m: the centre's z, or the base's z for ``BASED_SHAPES``.
     plane: "horizontal" or "vertical" (flat shapes only).
     axis: "x" | "y" | "z": a line's direction, a vertical plane's normal, a helix's axis.
+    size: "small" | "big" | "huge" when the user said so and gave no size (``SIZE_WORDS``);
+        None: the default size.
     """
 
     shape: str
@@ -96,12 +98,14 @@ class FormationSpec:
     altitude: float | None = None
     plane: str = "horizontal"
     axis: str | None = None
+    size: str | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-able form (numpy scalars become Python numbers)."""
-        return {"shape": self.shape, "params": {k: _plain(v) for k, v in self.params.items()},
-                "center": [_plain(c) for c in self.center], "altitude": _plain(self.altitude),
-                "plane": self.plane, "axis": self.axis}
+        out = {"shape": self.shape, "params": {k: _plain(v) for k, v in self.params.items()},
+               "center": [_plain(c) for c in self.center], "altitude": _plain(self.altitude),
+               "plane": self.plane, "axis": self.axis}
+        return {**out, "size": self.size} if self.size else out
 
 
 @dataclass(frozen=True, eq=False)

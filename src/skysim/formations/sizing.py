@@ -67,9 +67,15 @@ def generate(name: str, n: int, params: dict[str, Any]) -> np.ndarray:
         raise PlanRejected(str(error)) from None
 
 
+SIZE_WORDS = {"small": 0.85, "big": 2.0, "huge": math.inf}
+"""Neighbour spacing, m, that "a small / big / huge ..." asks for: small is just outside the
+0.8 m safety radius, big twice the default, huge the largest that fits in the fence."""
+
+
 def default_size(spec: FormationSpec, name: str, n: int, rotation: np.ndarray,
                  geofence: Geofence, notes: list[str]) -> dict[str, float]:
-    """The standard size of ``name`` scaled for ``DEFAULT_SPACING_M`` and capped by the fence.
+    """The standard size of ``name`` scaled for ``DEFAULT_SPACING_M`` (or the spacing of
+    ``SIZE_WORDS[spec.size]``) and capped by the fence.
 
     rotation: (3, 3) local -> world; notes: gets what was assumed. Returns size keywords, m.
     """
@@ -77,13 +83,22 @@ def default_size(spec: FormationSpec, name: str, n: int, rotation: np.ndarray,
     local = generate(name, n, {**spec.params, **standard}) @ rotation.T
     spacing = min_spacing(local)
     grow = DEFAULT_SPACING_M / spacing if 0.0 < spacing < DEFAULT_SPACING_M else 1.0
+    if spec.size in SIZE_WORDS and 0.0 < spacing < math.inf:
+        grow = SIZE_WORDS[spec.size] / spacing
+        if spec.size == "big":
+            grow = max(grow, 1.5)
+    elif spec.size in SIZE_WORDS:
+        grow = {"small": 1.0, "big": 1.5, "huge": math.inf}[spec.size]
     cap = _fence_cap(spec, name, local, geofence)
     factor = min(grow, cap)
     sizes = {key: _round_cm(value * factor, up=factor >= grow)
              for key, value in standard.items()}
     said = " and ".join(f"{key.replace('_', ' ')} {metres(value)} m"
                         for key, value in sizes.items())
-    if factor < grow:
+    if spec.size:
+        notes.append(f"read '{spec.size}' as {said}"
+                     + (", the largest that fits in the geofence" if factor < grow else ""))
+    elif factor < grow:
         notes.append(f"assumed {said}, the largest that fits in the geofence")
     elif grow > 1.0:
         notes.append(f"assumed {said} so neighbours are at least "

@@ -38,7 +38,7 @@ def _shape(spec: dict[str, Any]) -> str:
     params = spec.get("params") or {}
     said = [f"{key.replace('_deg', '').replace('_', ' ')} {_param(key.rstrip('i'), value)}"
             for key, value in params.items()]
-    text = f"a {spec.get('shape', 'formation')}"
+    text = f"a {spec['size'] + ' ' if spec.get('size') else ''}{spec.get('shape', 'formation')}"
     if said:
         text += " of " + ", ".join(said)
     center = [c for c in (spec.get("center") or [])[:2] if c is not None]

@@ -24,6 +24,7 @@ from skysim.planners.base import PlanContext
 from skysim.planners.llm.parsing import AnswerInvalid, parse_coordinates, parse_program
 from skysim.planners.llm.program import compile_program
 from skysim.planners.llm.prompt import Message, build_messages, correction_message
+from skysim.planners.readback import read_back
 from skysim.types import Plan, SwarmState
 
 KEY_VARIABLES = ("GEMINI_API_KEY", "GOOGLE_API_KEY", "OPENAI_API_KEY")
@@ -149,11 +150,14 @@ class LlmPlanner:
             program = parse_program(text)
             goals, ordered, notes, warnings = compile_program(program, state, ctx)
             spec = {"kind": "program", "program": program}
-        goals = check_goals(goals, state.n, ctx.geofence)
+        landing = spec.get("program", {}).get("action") == "land"
+        goals = check_goals(goals, state.n, ctx.geofence, landing=landing)
+        said = read_back(spec.get("program", spec), goals)
         return Plan(command=command, planner=self.name, goals=np.asarray(goals),
                     ordered=ordered, latency_s=time.perf_counter() - began,
-                    notes=(f"{self.backend.model} ({self.mode} mode)", *notes),
-                    warnings=tuple(warnings), spec=spec)
+                    notes=(said, f"{self.backend.model} ({self.mode} mode)", *notes),
+                    warnings=tuple(warnings),
+                    spec={**spec, **({"action": "land"} if landing else {})})
 
 
 def answer_tokens(n: int, mode: str, configured: int = 0) -> int:

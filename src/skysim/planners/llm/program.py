@@ -31,7 +31,8 @@ from skysim.planners.offline.planner import _relative_goals, _shape_goals
 from skysim.planners.offline.relative import RelativeSpec
 from skysim.types import SwarmState
 
-ACTIONS = ("move", "move_to", "altitude", "rotate", "scale", "swap", "converge", "hold")
+ACTIONS = ("move", "move_to", "altitude", "rotate", "scale", "swap", "converge", "hold",
+           "land", "takeoff", "home", "mirror")
 INT_PARAMS = frozenset({"rows", "cols", "sides", "points"})
 """Shape keywords that are counts (a JSON 5.0 is accepted as 5)."""
 MAX_POINTS = 10_000
@@ -65,7 +66,7 @@ PROGRAM_SCHEMA: dict[str, Any] = {
          "properties": {
              "kind": {"const": "transform"}, "action": {"enum": list(ACTIONS)},
              "offset": _VECTOR, "point": _VECTOR, "altitude": _NUMBER,
-             "angle_deg": _NUMBER, "factor": _NUMBER}},
+             "angle_deg": _NUMBER, "factor": _NUMBER, "axis": {"enum": ["x", "y", "xy"]}}},
         {"type": "object", "additionalProperties": False, "required": ["kind", "points"],
          "properties": {
              "kind": {"const": "points"},
@@ -165,9 +166,9 @@ def _relative_spec(program: dict[str, Any]) -> RelativeSpec:
     action = program["action"]
     spec = RelativeSpec(action=action, offset=vector("offset"), altitude=number("altitude"),
                         angle_deg=number("angle_deg"), factor=number("factor"),
-                        point=vector("point"))
+                        point=vector("point"), axis=program.get("axis"))
     missing = {"move": "offset", "altitude": "altitude", "rotate": "angle_deg",
-               "scale": "factor", "move_to": "point"}.get(action)
+               "scale": "factor", "move_to": "point", "takeoff": "altitude"}.get(action)
     if missing and getattr(spec, missing) is None:
         raise AnswerInvalid(f"a {action!r} transform needs {missing!r}")
     return spec

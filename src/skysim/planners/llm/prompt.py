@@ -12,18 +12,22 @@ from __future__ import annotations
 import numpy as np
 
 from skysim.config import Geofence
+from skysim.formations import SHAPES
 from skysim.types import SwarmState
 
 Message = dict[str, str]
 """One chat message: {"role": "system"|"user"|"assistant", "content": text}."""
 
 PROGRAM_EXAMPLES = (
-    ('Form a circle of radius 2 m at height 1.5 m',
-     '{"kind": "shape", "shape": "circle", "params": {"radius": 2}, "altitude": 1.5}'),
-    ('Form a 5x6 grid at a height of 2 meters',
-     '{"kind": "shape", "shape": "grid", "params": {"rows": 5, "cols": 6}, "altitude": 2}'),
-    ('Move 2 m forward', '{"kind": "transform", "action": "move", "offset": [2, 0, 0]}'),
+    ('Put the drones on a ring of radius 2.7 m at 1.3 m',
+     '{"kind": "shape", "shape": "circle", "params": {"radius": 2.7}, "altitude": 1.3}'),
+    ('Spread into 3 rows of 4, 1.2 m apart',
+     '{"kind": "shape", "shape": "grid", "params": {"rows": 3, "cols": 4, "spacing": 1.2}}'),
+    ('Shift everybody 1.5 m to the right',
+     '{"kind": "transform", "action": "move", "offset": [0, -1.5, 0]}'),
 )
+"""Few-shot examples. None of them is a command of any benchmark or experiment (a test
+checks), so a model is never scored on an answer it was shown."""
 
 
 def system_instruction(n: int, geofence: Geofence, mode: str) -> str:
@@ -40,11 +44,12 @@ def system_instruction(n: int, geofence: Geofence, mode: str) -> str:
     examples = "\n".join(f"Command: {c}\nAnswer: {a}" for c, a in PROGRAM_EXAMPLES)
     return (f"You are a drone swarm controller for {n} drones. Answer with one JSON "
             "formation program, nothing else. Either a shape: {\"kind\": \"shape\", "
-            "\"shape\": circle|line|grid|polygon|triangle|square|star|sphere|cube|tree|"
-            "pyramid|helix|v, \"params\": {radius, side, spacing, rows, cols, height, ...}, "
+            f"\"shape\": {'|'.join(SHAPES)}, \"params\": {{radius, side, spacing, rows, "
+            "cols, height, ...}, "
             "\"altitude\": metres, \"center\": [x, y, z]}; or a transform of the current "
             "formation: {\"kind\": \"transform\", \"action\": move|move_to|altitude|rotate|"
-            "scale|swap|converge|hold, \"offset\": [dx, dy, dz], \"point\": [x, y, z], "
+            "scale|swap|converge|hold|land|takeoff|home|mirror, \"offset\": [dx, dy, dz], "
+            "\"point\": [x, y, z], "
             "\"altitude\": metres, \"angle_deg\": degrees, \"factor\": number}; or "
             "{\"kind\": \"points\", \"points\": [[x, y, z], ...]} with exactly "
             f"{n} points. Leave out what the command does not say. {frame}\n{examples}")

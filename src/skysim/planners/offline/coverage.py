@@ -28,11 +28,13 @@ FILLER_WORDS = frozenset({
     "this", "that", "these", "those", "there", "here", "then", "which", "each", "every",
     "other", "some", "total", "overall", "command", "commanding", "order", "ordering",
     "instruct", "tell", "ask", "asking", "request", "requesting", "first", "ready",
-    "neighbours", "neighbors", "neighbour", "neighbor", "one", "another", "whoever", "about", "around", "roughly", "approximately",
+    "neighbours", "neighbors", "neighbour", "neighbor", "one", "another", "whoever",
+    "give", "thing", "things", "lot", "immediately", "capital", "air", "whose", "about", "around",
+    "roughly", "approximately",
     "approx", "exactly", "precisely", "nicely", "neatly", "also", "too", "again", "same",
     "formation", "formations", "shape", "pattern", "configuration", "arrangement", "layout",
-    "figure", "positions", "position", "places", "place", "spots", "spot", "another",
-    "further", "more", "farther", "extra", "whole", "entire", "along", "toward", "towards",
+    "figure", "positions", "position", "places", "place", "spots", "spot", "further", "more",
+    "farther", "extra", "whole", "entire", "along", "toward", "towards",
     "do", "make", "get", "form", "create", "build", "arrange", "organize", "organise",
     "assume", "become",
     # punctuation
@@ -41,8 +43,15 @@ FILLER_WORDS = frozenset({
 """Words that never change what is flown, wherever they stand."""
 
 
+FILLER_PHRASES = ("give me", "show me", "for me", "let me see", "right now", "at once",
+                  "right away", "straight away", "in the air", "all right")
+"""Phrases that say nothing about the flight, though a word of them may elsewhere."""
+
+
 def unused_spans(scan: Scan) -> list[str]:
     """Runs of consecutive meaningful tokens the parse did not use, as text."""
+    for phrase in FILLER_PHRASES:
+        scan.use_phrase(phrase)
     spans: list[list[str]] = []
     last = -2
     for i, tok in enumerate(scan.tokens):

@@ -46,9 +46,11 @@ HALT_VERBS = frozenset({"stop", "cancel", "abort", "quit", "cease", "halt"})
 _HALT_OBJECTS = frozenset({"that", "it", "this", "everything", "all", "last", "previous",
                            "current", "command", "order", "mission", "manoeuvre",
                            "maneuver", "motion", "movement", "flight", "plan", "the"})
-_POLITE = frozenset({"please", "kindly", "now", "just"})
+_POLITE = frozenset({"please", "kindly", "now", "just", "lot", "all", "guys", "drones",
+                     "folks", "two", "both", "everyone", "then"})
 _ORDER_VERBS = frozenset({*lx.FORM_VERBS, *lx.ACTION_VERBS, "land", "take", "return",
-                          "back", "spread", "mirror", "flip", "do"})
+                          "back", "spread", "mirror", "flip", "do", "give", "spell", "line",
+                          "come", "lift"})
 
 
 def check_intent(scan: Scan) -> None:

@@ -20,7 +20,7 @@ TENS = {
     "eighty": 80, "ninety": 90,
 }
 SCALES = {"dozen": 12, "hundred": 100, "thousand": 1000}
-FRACTIONS = {"half": 0.5, "quarter": 0.25}
+FRACTIONS = {"half": 0.5, "quarter": 0.25, "third": 1 / 3}
 CONSTANTS = {"pi": math.pi}
 
 # ---------------------------------------------------------------- units
@@ -65,7 +65,8 @@ SHAPE_WORDS: dict[str, str] = {
     "enneagon": "polygon", "decagon": "polygon", "hendecagon": "polygon",
     "dodecagon": "polygon",
     "v": "v", "v formation": "v", "v shape": "v", "wedge": "v", "chevron": "v",
-    "line": "line", "line up": "line", "straight line": "line", "row": "line", "single file": "line",
+    "line": "line", "line up": "line", "straight line": "line", "row": "line",
+    "single file": "line",
     "linear": "line",
     "triangle": "triangle", "triangular": "triangle",
     "square": "square",
@@ -79,12 +80,24 @@ SHAPE_WORDS: dict[str, str] = {
     "digits": "letter", "cylinder": "cylinder", "cylindrical": "cylinder", "tube": "cylinder",
     "torus": "torus", "donut": "torus", "doughnut": "torus", "tetrahedron": "tetrahedron",
     "tetrahedral": "tetrahedron", "octahedron": "octahedron", "octahedral": "octahedron",
-    "column": "line", "number": "letter", "word": "letter",
+    "column": "line", "number": "letter", "word": "letter", "spell": "letter",
 }
 # Adjectives that say nothing beyond the shape itself ("a regular hexagon").
 SHAPE_ADJECTIVES = {"regular", "equilateral", "perfect", "even", "evenly", "uniform",
                     "uniformly", "neat", "nice", "proper", "symmetric", "symmetrical",
                     "spaced", "distributed"}
+# Size adjectives for a new shape with no size given -> ``FormationSpec.size``
+# (``skysim.formations.sizing.SIZE_WORDS`` says what each means); None: the default size.
+SIZE_ADJECTIVES = {
+    "as big as possible": "huge", "as large as possible": "huge", "as wide as possible": "huge",
+    "as small as possible": "small", "as tight as possible": "small",
+    "huge": "huge", "giant": "huge", "enormous": "huge", "massive": "huge", "gigantic": "huge",
+    "biggest": "huge", "largest": "huge", "big": "big", "large": "big", "wide": "big",
+    "broad": "big", "roomy": "big", "spacious": "big", "small": "small", "little": "small",
+    "tiny": "small", "tight": "small", "compact": "small", "smallest": "small",
+    "narrow": "small", "mini": "small", "medium": None, "normal": None, "standard": None,
+    "default": None, "average": None,
+}
 # When a command names several shapes ("square pyramid", "square grid"), the first here wins.
 SHAPE_PRIORITY = ("tree", "pyramid", "helix", "cylinder", "torus", "tetrahedron", "octahedron",
                   "cube", "sphere", "grid", "star", "polygon", "rings", "rectangle", "ellipse",
@@ -95,7 +108,8 @@ POLYGON_SIDES = {"pentagon": 5, "hexagon": 6, "heptagon": 7, "septagon": 7, "oct
 TALL_SHAPES = {"tree", "pyramid", "helix", "cylinder"}
 # Shape names the planner knows it cannot fly; refused with a pointer to what works.
 UNSUPPORTED_SHAPES = {
-    "dodecahedron", "icosahedron", "prism", "hemisphere", "dome", "smiley", "arrow", "cross", "crescent", "moon", "infinity",
+    "dodecahedron", "icosahedron", "prism", "hemisphere", "dome", "smiley", "arrow", "cross",
+    "crescent", "moon", "infinity",
     "wave", "sine", "zigzag", "rhombus", "diamond", "trapezoid", "parallelogram",
 }
 
@@ -115,6 +129,7 @@ PREFIX_ROLES: dict[str, str] = {
     "side length": "side", "edge length": "side", "side lengths": "side",
     "flight level": "altitude", "distance between": "spacing", "opening angle": "angle",
     "radius": "radius", "radii": "radius", "r": "radius", "h": "altitude", "alt": "altitude",
+    "middle": "altitude", "centre": "altitude", "center": "altitude",
     "diameter": "diameter", "width": "extent", "size": "extent", "span": "extent",
     "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "spacing": "spacing", "spaced": "spacing", "gap": "spacing", "gaps": "spacing",
@@ -133,7 +148,8 @@ POSTFIX_ROLES: dict[str, str] = {
     "radius": "radius", "diameter": "diameter", "across": "extent", "wide": "extent",
     "width": "extent", "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "apart": "spacing", "spacing": "spacing", "gap": "spacing", "between": "spacing",
-    "gaps": "spacing", "from each neighbour": "spacing", "from each neighbor": "spacing",
+    "gaps": "spacing", "between rows and columns": "spacing", "between rows": "spacing",
+    "between columns": "spacing", "from each neighbour": "spacing", "from each neighbor": "spacing",
     "from each other": "spacing", "from one another": "spacing",
     "between neighbours": "spacing", "between neighbors": "spacing",
     "separation": "spacing", "long": "length", "length": "length",
@@ -176,7 +192,8 @@ ORIGIN_PHRASES = (
     "centered at the origin", "centred at the origin", "centered on the origin",
     "centred on the origin", "at the origin", "around the origin", "about the origin",
     "on the origin", "around the center", "around the centre", "about the center",
-    "about the centre", "at the center", "at the centre", "in the center", "in the centre",
+    "about the centre", "around the middle", "about the middle", "round the middle",
+    "at the middle", "at the center", "at the centre", "in the center", "in the centre",
     "in the middle", "centered at the center", "centred at the centre", "around zero",
     "at zero", "centered", "centred", "on the center", "on the centre",
 )
@@ -185,7 +202,8 @@ CENTRE_LEADS = ("centered at", "centred at", "centered on", "centred on", "cente
 PLANES = {
     "vertical": "vertical", "vertically": "vertical", "upright": "vertical",
     "standing up": "vertical", "stood up": "vertical", "on its side": "vertical",
-    "standing upright": "vertical", "standing": "vertical",
+    "standing upright": "vertical", "standing": "vertical", "on its edge": "vertical",
+    "on edge": "vertical",
     "horizontal": "horizontal", "horizontally": "horizontal", "flat": "horizontal",
     "lying flat": "horizontal", "lying down": "horizontal",
 }
@@ -194,7 +212,7 @@ AXIS_WORDS = {"x": "x", "y": "y", "z": "z"}
 # ---------------------------------------------------------------- relative commands
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "forward": (1, 0, 0), "forwards": (1, 0, 0), "ahead": (1, 0, 0), "front": (1, 0, 0),
-    "back": (-1, 0, 0), "backward": (-1, 0, 0), "backwards": (-1, 0, 0),
+    "back": (-1, 0, 0), "backward": (-1, 0, 0), "backwards": (-1, 0, 0), "reverse": (-1, 0, 0),
     "behind": (-1, 0, 0), "rearward": (-1, 0, 0),
     "left": (0, 1, 0), "leftward": (0, 1, 0), "leftwards": (0, 1, 0),
     "right": (0, -1, 0), "rightward": (0, -1, 0), "rightwards": (0, -1, 0),
@@ -218,7 +236,8 @@ ACTION_VERBS: dict[str, str] = {
     "rotate": "rotate", "turn": "rotate", "spin": "rotate", "yaw": "rotate",
     "revolve": "rotate", "twist": "rotate",
     "scale": "scale", "expand": "scale", "grow": "scale", "enlarge": "scale",
-    "shrink": "scale", "contract": "scale", "stretch": "scale", "scoot": "move", "spread": "scale", "tighten": "scale",
+    "shrink": "scale", "contract": "scale", "stretch": "scale", "scoot": "move",
+    "come": "move", "hop": "move", "swing": "rotate", "spread": "scale", "tighten": "scale",
     "resize": "scale", "double": "scale", "halve": "scale", "triple": "scale",
     "widen": "scale", "compress": "scale", "inflate": "scale", "increase": "scale",
     "reduce": "scale", "decrease": "scale",
@@ -242,7 +261,12 @@ ACTION_PHRASES: dict[str, str] = {
     "switch spots": "swap", "switch sides": "swap", "change positions": "swap",
     "touch down": "land", "set down": "land", "come down and land": "land",
     "to the ground": "land", "on the ground": "land", "down to the ground": "land",
-    "opposite side": "swap", "point opposite": "swap", "pull in": "scale", "close in": "scale",
+    "come back down": "land", "touch back down": "land", "get airborne": "takeoff",
+    "go airborne": "takeoff", "get off the ground": "takeoff", "closer together": "scale",
+    "swap sides": "swap",
+    "opposite side": "swap", "point opposite": "mirror", "far side": "mirror",
+    "through the middle": "mirror", "through the centre": "mirror",
+    "through the center": "mirror", "pull in": "scale", "close in": "scale",
     "scoot over": "move",
     "take off": "takeoff", "lift off": "takeoff", "liftoff": "takeoff",
     "go home": "home", "come home": "home", "fly home": "home", "head home": "home",
@@ -261,10 +285,11 @@ ACTION_PHRASES: dict[str, str] = {
     "hold position": "hold", "in place": "hold", "where you are": "hold",
     "stand still": "hold", "stay put": "hold",
 }
-GROW_WORDS = ("expand", "grow", "enlarge", "spread", "spread out", "widen", "looser", "stretch", "bigger", "larger", "wider",
+GROW_WORDS = ("expand", "grow", "enlarge", "spread", "spread out", "widen", "looser", "stretch",
+              "bigger", "larger", "wider",
               "inflate", "scale up", "increase")
 SHRINK_WORDS = ("shrink", "contract", "tighten", "smaller", "tighter", "compress", "narrower",
-                "pull in", "close in",
+                "pull in", "close in", "closer together", "closer",
                 "scale down", "reduce", "decrease")
 MULTIPLIER_WORDS = {"double": 2.0, "twice": 2.0, "triple": 3.0, "thrice": 3.0,
                     "halve": 0.5}

@@ -165,9 +165,9 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
     if spec.action == "takeoff":
         return np.column_stack([positions[:, :2], np.full(len(positions), spec.altitude)])
     if spec.action == "mirror":
-        k = 0 if spec.axis == "x" else 1
+        axes = {"x": [0], "y": [1], "xy": [0, 1]}[spec.axis or "y"]
         goals = positions.copy()
-        goals[:, k] = 2.0 * centroid[k] - positions[:, k]
+        goals[:, axes] = 2.0 * centroid[axes] - positions[:, axes]
         return goals
     return positions.copy()
 

@@ -24,10 +24,11 @@ _DIR_FILLERS = {"by", "of", "the", "to", "a", "an", "about", "roughly", "exactly
                 "another", "further", "more", "farther", "extra", "its", "your", "along",
                 "in", "on", "swarm", "formation", "drones", "group", "everyone", "all", "them",
                 "it", "fleet", "whole", "entire", "shape", "towards", "toward"}
-MEASURES = {"length": "width", "distance": "spacing", "radius": "radius", "radii": "radius", "diameter": "diameter", "wider": "width",
+MEASURES = {"length": "width", "distance": "spacing", "radius": "radius", "radii": "radius",
+            "diameter": "diameter", "wider": "width",
             "narrower": "width", "width": "width", "wide": "width", "across": "width",
             "spacing": "spacing", "apart": "spacing", "gap": "spacing", "gaps": "spacing",
-            "distance between": "spacing", "separation": "spacing", "spread": "width",
+            "distance between": "spacing", "separation": "spacing",
             "tighter": "spacing", "looser": "spacing"}
 """Words naming a size of the current formation, and the measure each names."""
 _SIZE_CUES = ("times", "the size", "as big", "as large", "size", "its size")
@@ -95,6 +96,10 @@ def find_action(scan: Scan) -> str | None:
     if any(q.bare and any(scan.matches(q.end, c) for c in _SIZE_CUES) for q in scan.quantities):
         found.add("scale")
     action = next((a for a in ACTION_PRIORITY if a in found), None)
+    if action == "swap" and {"left", "right"} <= scan.words():
+        return "mirror"  # "swap sides, left to right"
+    if action is None and scan.quantities and scan.words() & set(MEASURES):
+        return "scale"  # "radius 3.5" said of the formation flying now
     if action is None and any(scan.quantities) and any(
             scan.word(i - 1) not in _FACING_WORDS for i, _ in _directions(scan)):
         return "move"  # "left 2 m", "up 1 m"
@@ -106,13 +111,15 @@ def find_action(scan: Scan) -> str | None:
     return action
 
 
-_VERB_GROUPS = {"takeoff": {"takeoff", "climb"}, "land": {"land", "descend"},
-                "home": {"home", "move"}, "mirror": {"mirror"},
+_VERB_GROUPS = {"takeoff": {"takeoff", "climb"}, "land": {"land", "descend", "move"},
+                "home": {"home", "move"}, "mirror": {"mirror", "swap", "move"},
                 "move": {"move", "climb", "descend"}, "climb": {"move", "climb"},
                 "descend": {"move", "descend"}, "hold": {"hold"}, "rotate": {"rotate"},
-                "scale": {"scale", "move"}, "swap": {"swap", "move"}, "converge": {"converge", "move"}}
+                "scale": {"scale", "move"}, "swap": {"swap", "move"}, "converge": {"converge",
+                "move"}}
 _ACTION_WORDS = {
-    "swap": ("opposite", "across", "directly", "partner", "counterpart", "whoever",
+    "swap": ("opposite number", "across the centre", "across the center", "across the middle",
+             "opposite", "across", "directly", "partner", "counterpart", "whoever",
              "through the middle", "through the centre", "through the center", "middle",
              "other side", "far side", "opposite side"),
     "converge": ("point", "spot", "single", "one", "together", "centre", "center", "same",
@@ -193,10 +200,15 @@ def _mirroring(scan: Scan, notes: list[str]) -> RelativeSpec:
                                          "left right", "sideways")]
     if any(front) and any(side):
         raise CommandNotUnderstood("asked to mirror both left-right and front-back")
-    for phrase in ("image", "over", "across", "horizontally"):
+    for phrase in ("image", "over", "across", "horizontally", "sides", "side"):
         scan.use_phrase(phrase)
     axis = "x" if any(front) else "y"
-    notes.append("mirroring " + ("front to back" if axis == "x" else "left to right")
+    point = [scan.use_phrase(p) for p in ("point opposite", "far side", "through the middle",
+                                          "through the centre", "through the center")]
+    if any(point):
+        axis = "xy"  # every drone to the point opposite it through the centre
+    notes.append("mirroring " + {"x": "front to back", "y": "left to right",
+                                 "xy": "through the centre, to the point opposite"}[axis]
                  + " through the formation's centre")
     return RelativeSpec("mirror", axis=axis)
 
@@ -369,9 +381,8 @@ def _scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
     shrink = any(scan.has(w) for w in lx.SHRINK_WORDS)
     if grow and shrink:
         raise CommandNotUnderstood("asked to both grow and shrink the formation")
-    measured = any(w in MEASURES for w in scan.words())
     length = next((q for q in scan.quantities if q.dim == "length"
-                   or (measured and q.bare and not _multiplier(scan))), None)
+                   or (q.bare and _after_measure(scan, q) and not _multiplier(scan))), None)
     if length is not None:
         return _resize_to(scan, length, grow, shrink)
     for word in MEASURES:  # "halve the radius": every size scales alike
@@ -412,9 +423,21 @@ def _factor(scan: Scan, grow: bool, shrink: bool, notes: list[str]) -> float:
                                "'scale by 2', 'twice as big' or 'shrink by 50%'")
 
 
+def _after_measure(scan: Scan, q: Quantity) -> bool:
+    """"radius 2", "to a radius of 2": a bare number right after a measure is metres."""
+    j = q.start - 1
+    while scan.word(j) in ("of", "to", "a", "the"):
+        j -= 1
+    return scan.word(j) in MEASURES
+
+
 def _multiplier(scan: Scan) -> bool:
-    return any(word in scan.words() for word in lx.MULTIPLIER_WORDS) or any(
+    return bool(scan.words() & {*lx.MULTIPLIER_WORDS, "factor"}) or any(
         scan.matches(q.end, "times") for q in scan.quantities)
+
+
+_COMPARATIVES = {"wider", "bigger", "larger", "smaller", "narrower", "tighter", "more", "less",
+                 "longer", "shorter", "further", "looser"}
 
 
 def _resize_to(scan: Scan, q: Quantity, grow: bool, shrink: bool) -> RelativeSpec:
@@ -427,7 +450,9 @@ def _resize_to(scan: Scan, q: Quantity, grow: bool, shrink: bool) -> RelativeSpe
     scan.use_quantity(q)
     scan.use_phrase("to")
     lead = {scan.word(j) for j in range(max(q.start - 5, 0), q.start)}
-    if "to" in lead or not (grow or shrink or "by" in lead):
+    scan.use(*(j for j in range(max(q.start - 5, 0), q.start) if scan.word(j) == "up"))
+    comparative = scan.word(q.end) in _COMPARATIVES  # "1 m wider"
+    if not ("by" in lead or comparative):
         return RelativeSpec("scale", measure=measure, target=_length(q, measure))
     delta = _length(q, f"change of {measure}")
     if shrink:

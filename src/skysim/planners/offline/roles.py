@@ -188,7 +188,30 @@ def find_range(scan: Scan) -> RangeMatch | None:
                     unit_given = low.dim == "length" or high.dim == "length"
                     if unit_given and low.value != high.value:
                         return _range(scan, i, low, high)
-    return None
+    return _ends(scan)
+
+
+_LOW_ENDS = {"base", "bottom", "lowest", "foot"}
+_HIGH_ENDS = {"top", "tip", "apex", "peak", "highest", "summit"}
+
+
+def _ends(scan: Scan) -> RangeMatch | None:
+    """"base at 1 m and top at 3.5 m", "tip is at 4 m and base is at 1 m"."""
+    found: dict[str, tuple[Quantity, set[int]]] = {}
+    for q in scan.quantities:
+        if q.dim != "length" or scan.word(q.start - 1) != "at":
+            continue
+        j = q.start - 2
+        while scan.word(j) in ("is", "its", "the", "whose", "sits", "lies"):
+            j -= 1
+        end = "low" if scan.word(j) in _LOW_ENDS else "high" if scan.word(j) in _HIGH_ENDS \
+            else None
+        if end is not None and end not in found:
+            found[end] = (q, set(range(j, q.end)))
+    if len(found) < 2 or not found["low"][0].value < found["high"][0].value:
+        return None
+    (low, low_words), (high, high_words) = found["low"], found["high"]
+    return RangeMatch(low.value, high.value, frozenset(low_words | high_words))
 
 
 def _range(scan: Scan, i: int, low: Quantity, high: Quantity) -> RangeMatch:
@@ -238,7 +261,8 @@ def bind(scan: Scan, used: frozenset[int]) -> list[Bound]:
             of_you = (q.end, q.end + 1, q.end + 2) if scan.word(q.end) == "of" else (q.end,)
             out.append(Bound(q, counts[q.start], after_at, of_you))
         elif role is not None:
-            same = after[q.start][0] == role  # "spaced 1.2 m apart": both label it
+            same = {after[q.start][0], role} <= {"altitude", "height"} or \
+                after[q.start][0] == role  # "spaced 1.2 m apart": both label it
             out.append(Bound(q, role, after_at, label + (after[q.start][1] if same else ())))
         else:
             out.append(Bound(q, after[q.start][0], after_at, after[q.start][1]))
@@ -254,6 +278,9 @@ def _count(scan: Scan, q: Quantity) -> str | None:
         return "rings"  # "two concentric rings"
     if q.bare and scan.word(q.end) == "of" and scan.word(q.end + 1) in ("you", "us", "them"):
         return "drones"  # "the eight of you"
+    if q.is_count() and scan.word(q.start - 1) == "of" and scan.word(q.start - 2) in \
+            lx.SHAPE_WORDS and scan.word(q.end) in ("", ",", ".", "drones", "at", "with"):
+        return "drones"  # "a grid of 16"
     return None
 
 
@@ -269,8 +296,9 @@ def _prefix(scan: Scan, q: Quantity, inside: set[int]
             return lx.PREFIX_ROLES[pair], _at_before(scan, j - 2), (j - 1, j)
         if word in lx.PREFIX_ROLES:
             return lx.PREFIX_ROLES[word], _at_before(scan, j - 1), (j,)
-        if word == "at":
-            return None, True, ()
+        if word == "at":  # "middle at 3 m" labels the altitude of the centre
+            lead = scan.word(j - 1) in ("middle", "centre", "center")
+            return ("altitude" if lead else None), True, ((j - 1,) if lead else ())
         if word not in lx.FILLERS:
             break
         j -= 1

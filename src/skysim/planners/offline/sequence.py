@@ -11,6 +11,7 @@ from __future__ import annotations
 import re
 
 from skysim.errors import CommandNotUnderstood
+from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.coverage import FILLER_WORDS
 
 MAX_STEPS = 12
@@ -29,9 +30,18 @@ _VERBS = "|".join(sorted({re.escape(v).replace(r"\ ", r"\s+") for v in _ORDER_VE
 _SEPARATOR = re.compile(
     r"\s*(?:[,;]\s*)?(?:\band\s+)?\b(?:then|afterwards|after\s+that|followed\s+by|"
     r"next|finally|and\s+finally|lastly)\b\s*,?\s*"
-    rf"|\s*;\s*|\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
+    rf"|\s*;\s*|\.\s+(?=[a-z])|\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
     re.IGNORECASE)
 _LEADING = re.compile(r"^\s*(?:first(?:ly)?|to\s+start|start\s+by)\b[\s,]*", re.IGNORECASE)
+
+
+_KNOWN = re.compile(rf"\b(?:{_VERBS}|{'|'.join(sorted(lx.SHAPE_WORDS, key=len, reverse=True))}|"
+                    rf"{'|'.join(lx.DIRECTIONS)})\b", re.IGNORECASE)
+
+
+def _orders(piece: str) -> bool:
+    """True when ``piece`` names an action, a shape or a direction (it can be a step)."""
+    return bool(_KNOWN.search(piece))
 
 
 def split_steps(text: str) -> list[str]:
@@ -40,11 +50,16 @@ def split_steps(text: str) -> list[str]:
     steps: list[str] = []
     carry = ""
     for piece in (p for p in pieces if p):
-        if all(w in FILLER_WORDS for w in re.findall(r"[a-z']+", piece.lower())):
-            carry += piece + " "  # "okay guys, line up": the address joins the next step
+        words = re.findall(r"[a-z']+", piece.lower())
+        if all(w in FILLER_WORDS for w in words) or not _orders(piece):
+            carry += piece + ", "  # "okay guys, line up", "at 2 m, form a circle"
             continue
         steps.append(carry + piece)
         carry = ""
+    if carry and steps:
+        steps[-1] += ", " + carry.rstrip(", ")
+    elif carry:
+        steps.append(carry.rstrip(", "))
     if len(steps) > MAX_STEPS:
         raise CommandNotUnderstood(f"{len(steps)} steps in one command; the limit is "
                                    f"{MAX_STEPS} (use a scenario file for longer sequences)")

@@ -48,10 +48,13 @@ def read_text(scan: Scan, draft: Any) -> frozenset[int]:
     for i, tok in enumerate(scan.tokens):
         if tok.text not in _TEXT_LEADS:
             continue
-        j = i + 1
-        while scan.word(j) in ("the", "a", "an") or scan.word(j) in _TEXT_LEADS:
+        j, single = i + 1, None
+        while scan.word(j) in ("the", "a", "an", "out", "capital") or scan.word(j) in _TEXT_LEADS:
+            single = j if len(scan.word(j)) == 1 else single
             j += 1
         text, used = _glyphs(scan, j)
+        if not text and single is not None:  # "spell out a capital A": the A is the last "a"
+            text, used, j = scan.word(single), [single], single
         if text:
             draft.params["text"] = text.upper()
             draft.notes.append(f"drawing '{text.upper()}' as block outlines")

@@ -59,7 +59,11 @@ def parse_shape(scan: Scan, shape: str, word: str) -> tuple[FormationSpec, Shape
     if shape == "letter":
         used |= read_text(scan, draft)
     if shape in ("tetrahedron", "octahedron"):
-        for phrase in ("vertices only", "only the vertices", "only", "vertices", "corners"):
+        only = [scan.use_phrase(p) for p in ("vertices only", "only the vertices",
+                                             "corners only", "only the corners")]
+        if any(only):  # a drone on each vertex and nowhere else
+            draft.drones = draft.drones or (4 if shape == "tetrahedron" else 6)
+        for phrase in ("vertices", "corners"):
             scan.use_phrase(phrase)
     for bound in _ordered(bind(scan, used)):
         if _apply(draft, bound):
@@ -70,8 +74,35 @@ def parse_shape(scan: Scan, shape: str, word: str) -> tuple[FormationSpec, Shape
         axis = "z"
     if shape == "cube":
         _cube_mode(scan, draft)
-    spec = FormationSpec(shape, dict(draft.params), draft.center, draft.altitude, plane, axis)
+    size = _size_word(scan, draft)
+    spec = FormationSpec(shape, dict(draft.params), draft.center, draft.altitude, plane, axis,
+                         size)
     return spec, draft
+
+
+def _size_word(scan: Scan, draft: ShapeDraft) -> str | None:
+    """"a big circle": a size relative to the swarm and the fence, when none was given."""
+    said = set()
+    for phrase, size in lx.SIZE_ADJECTIVES.items():  # longest phrases first
+        length = len(phrase.split())
+        for i in scan.find(phrase):
+            if not scan.used & set(range(i, i + length)):
+                scan.use_span(i, i + length)
+                said.add(size)
+    if len(said - {None}) > 1:
+        raise CommandNotUnderstood(f"asked for sizes {' and '.join(sorted(said - {None}))} "
+                                   "at once")
+    size = next(iter(said - {None}), None)
+    given = sorted(key for key in _SIZES if key in draft.params)
+    if size is not None and given:
+        raise CommandNotUnderstood(f"understood a {size} {draft.shape} and its "
+                                   f"{given[0].replace('_', ' ')} too: give a size or say "
+                                   f"'{size}', not both")
+    return size
+
+
+_SIZES = {"radius", "side", "length", "spacing", "outer_radius", "height", "base",
+          "base_radius", "width", "depth", "size", "major_radius", "radii"}
 
 
 def _read_centre(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
@@ -220,10 +251,15 @@ def _check_required(draft: ShapeDraft) -> None:
 
 def _orientation(scan: Scan, shape: str) -> tuple[str, str | None]:
     plane, axis = "horizontal", None
-    for phrase, value in sorted(lx.PLANES.items(), key=lambda kv: -len(kv[0])):
-        if scan.use_phrase(phrase):
-            plane = value
-            break
+    said = {value for phrase, value in sorted(lx.PLANES.items(), key=lambda kv: -len(kv[0]))
+            if scan.use_phrase(phrase)}
+    if "stand" in scan.words() and "up" in scan.words():  # "stand a triangle up"
+        scan.use_phrase("stand")
+        scan.use_phrase("up")
+        said.add("vertical")
+    if len(said) > 1:
+        raise CommandNotUnderstood("asked for a figure both vertical and flat")
+    plane = said.pop() if said else plane
     for name, (named_plane, normal) in _PLANE_NAMES.items():
         for said in (f"{name} plane", f"{name[0]} {name[1]} plane"):
             if scan.use_phrase(said):
