@@ -15,7 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from skysim.cli_llm import add_llm_options, llm_config_from_args
-from skysim.config import MAX_DRONES, START_MODES, Config, PlannerParams, load_config
+from skysim.config import MAX_DRONES, START_MODES, Config, load_config
 from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
 
 EXAMPLES = """examples:
@@ -82,7 +82,13 @@ def add_swarm_options(parser: argparse.ArgumentParser, out_required: bool = Fals
                         help="current positions: a JSON list [[x, y, z], ...] or a JSON/CSV "
                              "file; default: the spawn grid (1 m apart at 1 m height)")
     parser.add_argument("--planner", metavar="NAME",
-                        help="planner: offline|gemini|openai|local (default: offline)")
+                        help="planner: offline|auto|gemini|openai|local (default: offline); "
+                             "auto = offline, then --fallback for what it does not understand")
+    parser.add_argument("--fallback", choices=("gemini", "openai", "local"),
+                        help="with --planner auto: the LLM asked when the offline parser does "
+                             "not understand a command ([planner] fallback)")
+    parser.add_argument("--yes", action="store_true",
+                        help="fly a local model's fallback plan without asking to confirm it")
     add_llm_options(parser)
     parser.add_argument("--config", metavar="FILE", help="TOML config (see docs/config.md)")
     parser.add_argument("--seed", type=int, help="random seed (default: 0)")
@@ -101,6 +107,10 @@ def config_from_args(args: argparse.Namespace) -> Config:
     config = load_config(args.config) if args.config else Config()
     if args.planner:
         config = replace(config, planner=replace(config.planner, name=args.planner))
+    if getattr(args, "fallback", None):
+        config = replace(config, planner=replace(config.planner, fallback=args.fallback))
+    if getattr(args, "yes", False):
+        config = replace(config, planner=replace(config.planner, confirm_local=False))
     for flag in ("filter", "backend", "seed"):
         value = getattr(args, flag, None)
         if value is not None:
@@ -110,7 +120,7 @@ def config_from_args(args: argparse.Namespace) -> Config:
     if getattr(args, "start", None) is not None:
         config = replace(config, sim=replace(config.sim, start=args.start))
     if getattr(args, "timeout", None) is not None:
-        config = replace(config, planner=PlannerParams(config.planner.name, args.timeout))
+        config = replace(config, planner=replace(config.planner, timeout_s=args.timeout))
     return llm_config_from_args(config, args).validate()
 
 

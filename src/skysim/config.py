@@ -126,9 +126,17 @@ class PlannerParams:
     name: str = "offline"
     timeout_s: float = 60.0
     """A plan not ready after this is abandoned and the swarm holds, s."""
+    fallback: str = ""
+    """With ``name = "auto"``: the LLM planner (gemini, openai, local) asked when the offline
+    parser does not understand a command; "" for none."""
+    confirm_local: bool = True
+    """Ask a person to confirm a local model's plan (its read-back) before it flies."""
 
     def validate(self) -> None:
         _positive("planner.timeout_s", self.timeout_s)
+        if self.fallback not in ("", "gemini", "openai", "local"):
+            raise ConfigError(f"planner.fallback must be gemini, openai or local (or empty), "
+                              f"got {self.fallback!r}")
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ def load_plugins() -> None:
     BACKENDS.register_lazy("ros2", "skysim.ros2.backend:Ros2Backend")
     from skysim.planners.base import PLANNERS
 
+    PLANNERS.register_lazy("auto", "skysim.planners.auto:make_auto_planner")
     PLANNERS.register_lazy("gemini", "skysim.planners.llm.gemini_planner:make_gemini_planner")
     PLANNERS.register_lazy("openai", "skysim.planners.llm.openai_planner:make_openai_planner")
     PLANNERS.register_lazy("local", "skysim.planners.llm.local_planner:make_local_planner")

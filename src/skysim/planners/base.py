@@ -21,6 +21,9 @@ class PlanContext:
     """Safety radius, m: formations spaced closer than this get a warning."""
     home: np.ndarray | None = None
     """Where each drone started, (N, 3) m, world ("return home"); None when unknown."""
+    hint: str | None = None
+    """What another planner made of the command (the offline parser's refusal), for an LLM
+    asked as the fallback of ``--planner auto``."""
 
 
 class Planner(Protocol):

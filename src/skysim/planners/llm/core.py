@@ -90,7 +90,7 @@ class LlmPlanner:
     def plan(self, command: str, state: SwarmState, ctx: PlanContext) -> Plan:
         """Goals (N, 3) m, world, for ``command``; raises `PlanRejected` or `SkySimError`."""
         began = time.perf_counter()
-        messages = build_messages(command, state, ctx.geofence, self.mode)
+        messages = build_messages(command, state, ctx.geofence, self.mode, ctx.hint)
         error: SkySimError | None = None
         for attempt in range(1 + self.params.retries):
             completion = self._request(command, state.n, messages, attempt)

@@ -62,10 +62,13 @@ def positions_text(positions: np.ndarray) -> str:
 
 
 def build_messages(command: str, state: SwarmState, geofence: Geofence,
-                   mode: str) -> list[Message]:
-    """The paper's prompt as chat messages: system instruction, then positions + command."""
+                   mode: str, hint: str | None = None) -> list[Message]:
+    """The paper's prompt as chat messages: system instruction, then positions + command
+    (and, for a fallback, what the offline parser understood and why it refused)."""
     user = (f"Current Drone Positions:\n{positions_text(state.positions)}.\n"
             f"User Command:\n\"\"\"{command}\"\"\"")
+    if hint:
+        user += f"\nA rule-based parser read this command and refused: {hint[:400]}"
     return [{"role": "system", "content": system_instruction(state.n, geofence, mode)},
             {"role": "user", "content": user}]
 
