@@ -29,7 +29,9 @@ FILLER_WORDS = frozenset({
     "other", "some", "total", "overall", "command", "commanding", "order", "ordering",
     "instruct", "tell", "ask", "asking", "request", "requesting", "first", "ready",
     "neighbours", "neighbors", "neighbour", "neighbor", "one", "another", "whoever",
-    "give", "thing", "things", "lot", "immediately", "capital", "air", "whose", "about", "around",
+    "give", "thing", "things", "lot", "immediately", "capital", "air", "whose", "much",
+    "gently", "carefully", "smoothly", "safely", "neighbouring", "neighboring", "adjacent",
+    "consecutive", "successive", "there", "about", "around",
     "roughly", "approximately",
     "approx", "exactly", "precisely", "nicely", "neatly", "also", "too", "again", "same",
     "formation", "formations", "shape", "pattern", "configuration", "arrangement", "layout",
@@ -44,6 +46,8 @@ FILLER_WORDS = frozenset({
 
 
 FILLER_PHRASES = ("give me", "show me", "for me", "let me see", "right now", "at once",
+                  "right where", "right here", "right there", "straight up", "straight down",
+                  "form up", "around its edge", "around the edge", "round the edge",
                   "right away", "straight away", "in the air", "all right")
 """Phrases that say nothing about the flight, though a word of them may elsewhere."""
 

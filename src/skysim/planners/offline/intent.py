@@ -46,6 +46,8 @@ HALT_VERBS = frozenset({"stop", "cancel", "abort", "quit", "cease", "halt"})
 _HALT_OBJECTS = frozenset({"that", "it", "this", "everything", "all", "last", "previous",
                            "current", "command", "order", "mission", "manoeuvre",
                            "maneuver", "motion", "movement", "flight", "plan", "the"})
+_GREETINGS = frozenset({"hi", "hey", "hello", "there", "ok", "okay", "so", "guys", "team",
+                        "drones", "now", "right", "alright", ",", "!", ".", "please", "folks"})
 _POLITE = frozenset({"please", "kindly", "now", "just", "lot", "all", "guys", "drones",
                      "folks", "two", "both", "everyone", "then"})
 _ORDER_VERBS = frozenset({*lx.FORM_VERBS, *lx.ACTION_VERBS, "land", "take", "return",
@@ -75,14 +77,17 @@ def check_intent(scan: Scan) -> None:
 
 def _polite_request(scan: Scan) -> bool:
     """"can you form ...", "could you please land ...": the modal and subject are used."""
-    if scan.word(0) not in MODALS or scan.word(1) not in ("you", "we", "u", "ya"):
+    start = 0
+    while scan.word(start) in _GREETINGS:
+        start += 1
+    if scan.word(start) not in MODALS or scan.word(start + 1) not in ("you", "we", "u", "ya"):
         return False
-    j = 2
+    j = start + 2
     while scan.word(j) in _POLITE:
         j += 1
     if scan.word(j) not in _ORDER_VERBS:
         return False
-    scan.use_span(0, j)
+    scan.use_span(start, j)
     scan.use(*(i for i, t in enumerate(scan.tokens) if t.text == "?"))
     return True
 

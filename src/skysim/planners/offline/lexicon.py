@@ -77,7 +77,7 @@ SHAPE_WORDS: dict[str, str] = {
     "concentric": "rings", "circles": "rings",
     "arc": "arc", "semicircle": "arc", "half circle": "arc", "semi circle": "arc",
     "heart": "heart", "letter": "letter", "letters": "letter", "digit": "letter",
-    "digits": "letter", "cylinder": "cylinder", "cylindrical": "cylinder", "tube": "cylinder",
+    "digits": "letter", "cylinder": "cylinder", "cylindrical": "cylinder",
     "torus": "torus", "donut": "torus", "doughnut": "torus", "tetrahedron": "tetrahedron",
     "tetrahedral": "tetrahedron", "octahedron": "octahedron", "octahedral": "octahedron",
     "column": "line", "number": "letter", "word": "letter", "spell": "letter",
@@ -99,7 +99,7 @@ SIZE_ADJECTIVES = {
     "default": None, "average": None,
 }
 # When a command names several shapes ("square pyramid", "square grid"), the first here wins.
-SHAPE_PRIORITY = ("tree", "pyramid", "helix", "cylinder", "torus", "tetrahedron", "octahedron",
+SHAPE_PRIORITY = ("tree", "pyramid", "helix", "torus", "cylinder", "tetrahedron", "octahedron",
                   "cube", "sphere", "grid", "star", "polygon", "rings", "rectangle", "ellipse",
                   "heart", "letter", "arc", "v", "line", "triangle", "square", "circle")
 POLYGON_SIDES = {"pentagon": 5, "hexagon": 6, "heptagon": 7, "septagon": 7, "octagon": 8,
@@ -129,7 +129,7 @@ PREFIX_ROLES: dict[str, str] = {
     "side length": "side", "edge length": "side", "side lengths": "side",
     "flight level": "altitude", "distance between": "spacing", "opening angle": "angle",
     "radius": "radius", "radii": "radius", "r": "radius", "h": "altitude", "alt": "altitude",
-    "middle": "altitude", "centre": "altitude", "center": "altitude",
+    "ring radius": "radius",
     "diameter": "diameter", "width": "extent", "size": "extent", "span": "extent",
     "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "spacing": "spacing", "spaced": "spacing", "gap": "spacing", "gaps": "spacing",
@@ -144,6 +144,9 @@ PREFIX_ROLES: dict[str, str] = {
 POSTFIX_ROLES: dict[str, str] = {
     "inner radius": "inner_radius", "outer radius": "outer_radius",
     "off the ground": "altitude", "above the ground": "altitude",
+    "above ground level": "altitude", "above the ground level": "altitude",
+    "from the centre": "radius", "from the center": "radius", "gaps between": "spacing",
+    "gap between": "spacing", "between drones": "spacing", "between each": "spacing",
     "above ground": "altitude", "above the floor": "altitude",
     "radius": "radius", "diameter": "diameter", "across": "extent", "wide": "extent",
     "width": "extent", "side": "side", "sides": "side", "edge": "side", "edges": "side",
@@ -192,7 +195,9 @@ ORIGIN_PHRASES = (
     "centered at the origin", "centred at the origin", "centered on the origin",
     "centred on the origin", "at the origin", "around the origin", "about the origin",
     "on the origin", "around the center", "around the centre", "about the center",
-    "about the centre", "around the middle", "about the middle", "round the middle",
+    "about the centre", "over the origin", "above the origin", "round the origin",
+    "center is zero", "centre is zero", "center at zero", "centre at zero",
+    "around the middle", "about the middle", "round the middle",
     "at the middle", "at the center", "at the centre", "in the center", "in the centre",
     "in the middle", "centered at the center", "centred at the centre", "around zero",
     "at zero", "centered", "centred", "on the center", "on the centre",
@@ -212,7 +217,7 @@ AXIS_WORDS = {"x": "x", "y": "y", "z": "z"}
 # ---------------------------------------------------------------- relative commands
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "forward": (1, 0, 0), "forwards": (1, 0, 0), "ahead": (1, 0, 0), "front": (1, 0, 0),
-    "back": (-1, 0, 0), "backward": (-1, 0, 0), "backwards": (-1, 0, 0), "reverse": (-1, 0, 0),
+    "fwd": (1, 0, 0), "back": (-1, 0, 0), "backward": (-1, 0, 0), "backwards": (-1, 0, 0), "reverse": (-1, 0, 0),
     "behind": (-1, 0, 0), "rearward": (-1, 0, 0),
     "left": (0, 1, 0), "leftward": (0, 1, 0), "leftwards": (0, 1, 0),
     "right": (0, -1, 0), "rightward": (0, -1, 0), "rightwards": (0, -1, 0),
@@ -237,7 +242,7 @@ ACTION_VERBS: dict[str, str] = {
     "revolve": "rotate", "twist": "rotate",
     "scale": "scale", "expand": "scale", "grow": "scale", "enlarge": "scale",
     "shrink": "scale", "contract": "scale", "stretch": "scale", "scoot": "move",
-    "come": "move", "hop": "move", "swing": "rotate", "spread": "scale", "tighten": "scale",
+    "come": "move", "hop": "move", "swing": "rotate", "push": "move", "take": "move", "spread": "scale", "tighten": "scale",
     "resize": "scale", "double": "scale", "halve": "scale", "triple": "scale",
     "widen": "scale", "compress": "scale", "inflate": "scale", "increase": "scale",
     "reduce": "scale", "decrease": "scale",

@@ -31,7 +31,8 @@ from skysim.planners.readback import describe
 _SHAPE_PHRASES = sorted(lx.SHAPE_WORDS, key=lambda p: -len(p.split()))
 _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "hover",
                 "hovering", "threedim", "on", "spread", "distribute", "lay", "space", "go",
-                "outline", "perimeter", "keep", "spell", "write", "draw", "display", "show"}
+                "outline", "perimeter", "keep", "spell", "write", "draw", "display", "show",
+                "gather", "round", "assemble", "regroup", "edge", "plane"}
 """Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
 _NEW_MARKERS = {"a", "an", "into", "in", "as", "of", *lx.FORM_VERBS}
 

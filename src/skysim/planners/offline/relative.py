@@ -204,7 +204,10 @@ def _mirroring(scan: Scan, notes: list[str]) -> RelativeSpec:
         scan.use_phrase(phrase)
     axis = "x" if any(front) else "y"
     point = [scan.use_phrase(p) for p in ("point opposite", "far side", "through the middle",
-                                          "through the centre", "through the center")]
+                                          "through the centre", "through the center",
+                                          "opposite side", "other side")]
+    for phrase in ("of the centre", "of the center", "ends up", "end up", "centre", "center"):
+        scan.use_phrase(phrase)
     if any(point):
         axis = "xy"  # every drone to the point opposite it through the centre
     notes.append("mirroring " + {"x": "front to back", "y": "left to right",
@@ -220,6 +223,8 @@ def _movement(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
     match = find_point(scan)
     if match is not None and match.note is None and action != "hold":
         scan.use(*match.tokens, *match.used)
+        for word in ("centre", "center", "centroid", "middle"):
+            scan.use_phrase(word)
         return RelativeSpec("move_to", point=match.point)
     target = _altitude_target(scan)
     if target is not None:
@@ -387,6 +392,10 @@ def _scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
         return _resize_to(scan, length, grow, shrink)
     for word in MEASURES:  # "halve the radius": every size scales alike
         scan.use_phrase(word)
+    if "scale" in scan.words() or "tighten" in scan.words():  # "scale ... down by half"
+        shrink = shrink or scan.use_phrase("down") or scan.words() >= {"tighten", "up"}
+        grow = grow or (scan.use_phrase("up") and "tighten" not in scan.words())
+        scan.use_phrase("up")
     for phrase in ("a bit", "a little", "slightly", "a touch"):
         if scan.use_phrase(phrase) and (grow or shrink):
             notes.append(f"read '{phrase}' as {'growing' if grow else 'shrinking'} by 25 %")
@@ -410,9 +419,11 @@ def _factor(scan: Scan, grow: bool, shrink: bool, notes: list[str]) -> float:
             if to or not (grow or shrink):
                 return q.value
             return 1.0 + q.value if grow else 1.0 - q.value
-        if q.bare and grow and 0 < q.value < 1:
-            notes.append(f"read 'by {q.value:g}' as growing by {q.value:.0%}")
-            return 1.0 + q.value
+        by = scan.word(q.start - 1) == "by" or scan.matches(q.start - 2, "by a")
+        if q.bare and (grow or (shrink and by)) and 0 < q.value < 1:
+            notes.append(f"read 'by {q.value:.3g}' as {'growing' if grow else 'shrinking'} "
+                         f"by {q.value:.0%}")
+            return 1.0 + q.value if grow else 1.0 - q.value
         if q.bare:
             return 1.0 / q.value if shrink and q.value > 1 and not to else q.value
     if grow or shrink:
@@ -442,7 +453,12 @@ _COMPARATIVES = {"wider", "bigger", "larger", "smaller", "narrower", "tighter", 
 
 def _resize_to(scan: Scan, q: Quantity, grow: bool, shrink: bool) -> RelativeSpec:
     """"increase the radius to 3 m", "make the circle 1 m wider", "set the spacing to 2 m"."""
-    measure = next((m for word, m in MEASURES.items() if scan.use_phrase(word)), None)
+    measure = next((m for word, m in MEASURES.items() if scan.has(word)), None)
+    for word, named in MEASURES.items():
+        if named == measure:
+            scan.use_phrase(word)
+    for word in ("between", "out", "up", "down"):
+        scan.use_phrase(word)
     if measure is None:
         raise CommandNotUnderstood(f"understood a resize by {q.value:g} m but not of what; say "
                                    "the radius, the width or the spacing (e.g. 'increase the "

@@ -54,8 +54,18 @@ def find_point(scan: Scan) -> PointMatch | None:
     for finder in (_bracketed, _axis_values, _lead_list, _origin):
         match = finder(scan)
         if match is not None:
-            return match
+            return _with_z(scan, match) if finder is not _axis_values else match
     return None
+
+
+def _with_z(scan: Scan, match: PointMatch) -> PointMatch:
+    """"centred at (1, -0.5) with z = 1.75 m": a separate z joins a point given without one."""
+    axes = _axis_values(scan)
+    if match.point[2] is not None or axes is None or axes.point[2] is None or any(
+            c is not None for c in axes.point[:2]):
+        return match
+    return PointMatch((match.point[0], match.point[1], axes.point[2]), match.used | axes.used,
+                      match.note, match.tokens | axes.tokens)
 
 
 def _coordinate(q: Quantity | None) -> Quantity | None:
@@ -72,10 +82,16 @@ def _number_list(scan: Scan, i: int) -> tuple[list[Quantity], int]:
             break
         found.append(q)
         i = q.end
-        if scan.word(i) != "," or not _coordinate(scan.quantity_at(i + 1)):
+        nxt = _coordinate(scan.quantity_at(i + 1))
+        if scan.word(i) != "," or nxt is None or _labelled(scan, nxt):
             break
         i += 1
     return found, i
+
+
+def _labelled(scan: Scan, q: Quantity) -> bool:
+    """"at 1 m, 1 m spacing": the second number has a label of its own, so no list."""
+    return scan.word(q.end) in lx.POSTFIX_ROLES or scan.word(q.end) in lx.COUNT_NOUNS
 
 
 def _point_of(values: list[Quantity]) -> Point:

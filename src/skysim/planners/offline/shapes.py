@@ -283,6 +283,7 @@ _FACING = {"forward": "x", "forwards": "x", "front": "x", "ahead": "x", "back": 
 
 def _facing(scan: Scan) -> str | None:
     """"facing forward" (normal x), "facing left" (normal y), "perpendicular to the x axis"."""
+    wall = scan.use_phrase("like a wall") or scan.use_phrase("wall")
     for lead in ("facing", "faces", "face", "perpendicular to", "normal to", "towards"):
         for i in scan.find(lead):
             j = i + len(lead.split())
@@ -291,9 +292,7 @@ def _facing(scan: Scan) -> str | None:
                 scan.use_span(i, j + 1)
                 scan.use(*(k for k in (j + 1,) if scan.word(k) in ("axis", "direction")))
                 return _FACING[scan.word(j)]
-    if scan.use_phrase("like a wall") or scan.use_phrase("wall"):
-        return "x"
-    return None
+    return "x" if wall else None
 
 
 def _axis_word(scan: Scan) -> str | None:
