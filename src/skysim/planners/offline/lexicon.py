@@ -217,7 +217,8 @@ AXIS_WORDS = {"x": "x", "y": "y", "z": "z"}
 # ---------------------------------------------------------------- relative commands
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "forward": (1, 0, 0), "forwards": (1, 0, 0), "ahead": (1, 0, 0), "front": (1, 0, 0),
-    "fwd": (1, 0, 0), "back": (-1, 0, 0), "backward": (-1, 0, 0), "backwards": (-1, 0, 0), "reverse": (-1, 0, 0),
+    "fwd": (1, 0, 0), "back": (-1, 0, 0), "backward": (-1, 0, 0), "backwards": (-1, 0, 0),
+    "reverse": (-1, 0, 0),
     "behind": (-1, 0, 0), "rearward": (-1, 0, 0),
     "left": (0, 1, 0), "leftward": (0, 1, 0), "leftwards": (0, 1, 0),
     "right": (0, -1, 0), "rightward": (0, -1, 0), "rightwards": (0, -1, 0),
@@ -242,7 +243,8 @@ ACTION_VERBS: dict[str, str] = {
     "revolve": "rotate", "twist": "rotate",
     "scale": "scale", "expand": "scale", "grow": "scale", "enlarge": "scale",
     "shrink": "scale", "contract": "scale", "stretch": "scale", "scoot": "move",
-    "come": "move", "hop": "move", "swing": "rotate", "push": "move", "take": "move", "spread": "scale", "tighten": "scale",
+    "come": "move", "hop": "move", "swing": "rotate", "push": "move", "take": "move",
+    "spread": "scale", "tighten": "scale",
     "resize": "scale", "double": "scale", "halve": "scale", "triple": "scale",
     "widen": "scale", "compress": "scale", "inflate": "scale", "increase": "scale",
     "reduce": "scale", "decrease": "scale",

@@ -68,7 +68,7 @@ def _with_z(scan: Scan, match: PointMatch) -> PointMatch:
                       match.note, match.tokens | axes.tokens)
 
 
-def _coordinate(q: Quantity | None) -> Quantity | None:
+def coordinate(q: Quantity | None) -> Quantity | None:
     """``q`` when it can be a coordinate (a length or a bare number), else None."""
     return q if q is not None and q.dim in (None, "length") else None
 
@@ -77,12 +77,12 @@ def _number_list(scan: Scan, i: int) -> tuple[list[Quantity], int]:
     """Quantities separated by commas starting at token ``i``; returns them and the end."""
     found: list[Quantity] = []
     while len(found) < 3:
-        q = _coordinate(scan.quantity_at(i))
+        q = coordinate(scan.quantity_at(i))
         if q is None:
             break
         found.append(q)
         i = q.end
-        nxt = _coordinate(scan.quantity_at(i + 1))
+        nxt = coordinate(scan.quantity_at(i + 1))
         if scan.word(i) != "," or nxt is None or _labelled(scan, nxt):
             break
         i += 1
@@ -129,7 +129,7 @@ def _axis_values(scan: Scan) -> PointMatch | None:
         if tok.text not in _AXIS_INDEX:
             continue
         j = i + 1 if scan.word(i + 1) not in ("=", ":") else i + 2
-        q = _coordinate(scan.quantity_at(j))
+        q = coordinate(scan.quantity_at(j))
         if q is not None:
             point[_AXIS_INDEX[tok.text]] = q.value
             used.add(q.start)
@@ -171,74 +171,6 @@ def _token_matches(scan: Scan, i: int, word: str) -> bool:
     if word == "#":
         return 0 <= i < len(scan.tokens) and scan.tokens[i].value == 0
     return scan.word(i) == word
-
-
-@dataclass(frozen=True)
-class RangeMatch:
-    """A height range written in the command: "from 1 m up to 4 m", "between 1.5 and 3.5 m".
-
-    low, high: m; tokens: every token of the phrase (numbers, units, "from", "to", ...).
-    """
-
-    low: float
-    high: float
-    tokens: frozenset[int]
-
-
-_RANGE_LEADS = {"from": ("to", "up to", "until"), "between": ("and",)}
-_RANGE_WORDS = {"rising", "climbing", "going", "ranging", "running", "spanning", "stretching",
-                "reaching", "heights", "height", "in height", "up", "high"}
-
-
-def find_range(scan: Scan) -> RangeMatch | None:
-    """The first "from A to B" / "between A and B" of two lengths (or bare numbers)."""
-    for lead, joins in _RANGE_LEADS.items():
-        for i in scan.find(lead):
-            low = _coordinate(scan.quantity_at(i + 1))
-            if low is None:
-                continue
-            for join in joins:
-                size = len(join.split())
-                high = _coordinate(scan.quantity_at(low.end + size))
-                if scan.matches(low.end, join) and high is not None:
-                    unit_given = low.dim == "length" or high.dim == "length"
-                    if unit_given and low.value != high.value:
-                        return _range(scan, i, low, high)
-    return _ends(scan)
-
-
-_LOW_ENDS = {"base", "bottom", "lowest", "foot"}
-_HIGH_ENDS = {"top", "tip", "apex", "peak", "highest", "summit"}
-
-
-def _ends(scan: Scan) -> RangeMatch | None:
-    """"base at 1 m and top at 3.5 m", "tip is at 4 m and base is at 1 m"."""
-    found: dict[str, tuple[Quantity, set[int]]] = {}
-    for q in scan.quantities:
-        if q.dim != "length" or scan.word(q.start - 1) != "at":
-            continue
-        j = q.start - 2
-        while scan.word(j) in ("is", "its", "the", "whose", "sits", "lies"):
-            j -= 1
-        end = "low" if scan.word(j) in _LOW_ENDS else "high" if scan.word(j) in _HIGH_ENDS \
-            else None
-        if end is not None and end not in found:
-            found[end] = (q, set(range(j, q.end)))
-    if len(found) < 2 or not found["low"][0].value < found["high"][0].value:
-        return None
-    (low, low_words), (high, high_words) = found["low"], found["high"]
-    return RangeMatch(low.value, high.value, frozenset(low_words | high_words))
-
-
-def _range(scan: Scan, i: int, low: Quantity, high: Quantity) -> RangeMatch:
-    tokens = set(range(i, high.end))
-    for j in (i - 1, i - 2, high.end, high.end + 1):
-        if scan.word(j) in _RANGE_WORDS or scan.word(j) in ("in", "of"):
-            tokens.add(j)
-    if scan.word(i + 1 + (low.end - low.start)) == "up":
-        tokens.add(low.end)
-    a, b = sorted((low.value, high.value))
-    return RangeMatch(a, b, frozenset(tokens))
 
 
 def find_grid(scan: Scan) -> tuple[list[int], frozenset[int]]:

@@ -1,0 +1,86 @@
+"""Which way a shape stands: horizontal or vertical, the plane's normal, a line's heading.
+
+"in the x-z plane", "standing up facing forward", "vertical, facing left", "along the x
+axis", "a line pointing forward": each reader marks the words it used.
+"""
+
+from __future__ import annotations
+
+from skysim.errors import CommandNotUnderstood
+from skysim.planners.offline import lexicon as lx
+from skysim.planners.offline.quantities import Scan
+
+_PLANE_NAMES = {"xy": ("horizontal", None), "yx": ("horizontal", None),
+                "xz": ("vertical", "y"), "zx": ("vertical", "y"),
+                "yz": ("vertical", "x"), "zy": ("vertical", "x")}
+
+
+_HEADING = {"pointing", "facing", "going", "extending", "running", "heading", "along"}
+
+
+def orientation(scan: Scan, shape: str) -> tuple[str, str | None]:
+    plane, axis = "horizontal", None
+    said = {value for phrase, value in sorted(lx.PLANES.items(), key=lambda kv: -len(kv[0]))
+            if scan.use_phrase(phrase)}
+    if "stand" in scan.words() and "up" in scan.words():  # "stand a triangle up"
+        scan.use_phrase("stand")
+        scan.use_phrase("up")
+        said.add("vertical")
+    if len(said) > 1:
+        raise CommandNotUnderstood("asked for a figure both vertical and flat")
+    plane = said.pop() if said else plane
+    for name, (named_plane, normal) in _PLANE_NAMES.items():
+        for said in (f"{name} plane", f"{name[0]} {name[1]} plane"):
+            if scan.use_phrase(said):
+                if plane == "vertical" and named_plane == "horizontal":
+                    raise CommandNotUnderstood("asked for a vertical figure in the "
+                                               "horizontal x-y plane")
+                plane, axis = named_plane, normal
+    axis = _axis_word(scan) or axis
+    facing = _facing(scan)
+    if facing is not None and shape != "line":
+        plane, axis = "vertical", facing
+    if shape == "line" and axis is None:
+        axis = "z" if plane == "vertical" else _line_heading(scan)
+    return plane, axis
+
+
+_FACING = {"forward": "x", "forwards": "x", "front": "x", "ahead": "x", "back": "x",
+           "backward": "x", "backwards": "x", "operator": "x", "me": "x", "left": "y",
+           "right": "y", "sideways": "y", "side": "y", "x": "x", "y": "y"}
+
+
+def _facing(scan: Scan) -> str | None:
+    """"facing forward" (normal x), "facing left" (normal y), "perpendicular to the x axis"."""
+    wall = scan.use_phrase("like a wall") or scan.use_phrase("wall")
+    for lead in ("facing", "faces", "face", "perpendicular to", "normal to", "towards"):
+        for i in scan.find(lead):
+            j = i + len(lead.split())
+            j += 1 if scan.word(j) in ("the", "to") else 0
+            if scan.word(j) in _FACING:
+                scan.use_span(i, j + 1)
+                scan.use(*(k for k in (j + 1,) if scan.word(k) in ("axis", "direction")))
+                return _FACING[scan.word(j)]
+    return "x" if wall else None
+
+
+def _axis_word(scan: Scan) -> str | None:
+    for i, tok in enumerate(scan.tokens):
+        if tok.text in lx.AXIS_WORDS and (scan.word(i + 1) in ("axis", "direction")
+                                          or scan.word(i - 1) in ("along", "to")):
+            scan.use(i, *(k for k in (i + 1,) if scan.word(k) in ("axis", "direction")))
+            lead = i - 2 if scan.word(i - 1) == "the" else i - 1
+            scan.use(*(k for k in (lead,) if scan.word(k) in _HEADING))
+            return lx.AXIS_WORDS[tok.text]
+    return None
+
+
+def _line_heading(scan: Scan) -> str | None:
+    for i, tok in enumerate(scan.tokens):
+        if tok.text in _HEADING or (tok.text == "to" and scan.word(i - 1) == "front"):
+            k = i + 1 if scan.word(i + 1) != "the" else i + 2
+            vector = lx.DIRECTIONS.get(scan.word(k))
+            if vector is not None:
+                scan.use(i, k, *(j for j in (i - 1,) if scan.word(j) == "front"))
+                return "xyz"[[abs(c) for c in vector].index(1)]
+    return None
