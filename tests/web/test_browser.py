@@ -14,12 +14,13 @@ import shutil
 import socket
 import subprocess
 import sys
+import threading
 import time
 import urllib.request
 from pathlib import Path
 
 import pytest
-from conftest import CIRCLE
+from conftest import CIRCLE, FAKE_READ_BACK, REFUSED, gated_planner
 
 CHROMIUM = "/usr/bin/chromium"
 ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -66,7 +67,34 @@ def server():
 
 
 @pytest.fixture
-def page(tmp_path, server):
+def gated_server():
+    """The app in this process around a live session whose planner is `--planner auto`
+    with a fake local fallback that needs confirming; yields its URL."""
+    _need_browser()
+    import uvicorn
+
+    from skysim.config import Config
+    from skysim.web.app import create_app
+    from skysim.web.live import LiveSession
+
+    live = LiveSession(Config(), 10, time_scale=4.0, planner=gated_planner())
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        port = probe.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(create_app(live), host="127.0.0.1", port=port,
+                                           log_level="warning"))
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    url = f"http://127.0.0.1:{port}/"
+    try:
+        _wait_until_up(url, None)
+        yield url
+    finally:
+        server.should_exit = True
+        thread.join(timeout=10)
+
+
+def _open(tmp_path: Path, url: str):
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as playwright:
@@ -76,10 +104,20 @@ def page(tmp_path, server):
         try:
             page = context.new_page()
             page.set_default_timeout(30_000)
-            page.goto(server)
+            page.goto(url)
             yield page
         finally:
             context.close()
+
+
+@pytest.fixture
+def page(tmp_path, server):
+    yield from _open(tmp_path, server)
+
+
+@pytest.fixture
+def gated_page(tmp_path, gated_server):
+    yield from _open(tmp_path, gated_server)
 
 
 def test_a_user_flies_a_circle_switches_the_filter_and_draws_a_pattern(page, tmp_path):
@@ -138,6 +176,38 @@ def test_the_view_stays_smooth_with_300_drones(page, tmp_path):
     assert fps >= 20
 
 
+def test_steps_show_in_order_and_a_local_plan_flies_only_after_a_click(gated_page, tmp_path):
+    page = gated_page
+    page.wait_for_function("document.getElementById('hud-n').textContent === '10'")
+    page.fill("#command-input", "take off to 2 m, then move 1 m up")
+    page.press("#command-input", "Enter")
+    page.wait_for_selector("#current-step >> text=step 2/2: move 1 m up", timeout=60_000)
+    assert "offline" in page.inner_text("#current-planner")
+    done = page.wait_for_selector("#history li[data-status='converged']", timeout=60_000)
+    assert done.query_selector(".steps li.current").inner_text().startswith("move 1 m up")
+
+    page.fill("#command-input", REFUSED)
+    page.press("#command-input", "Enter")
+    page.wait_for_selector("#confirm-fly", state="visible")
+    assert page.inner_text("#current-planner") == "local (fallback)"
+    assert page.inner_text("#current-readback") == FAKE_READ_BACK
+    assert "awaiting confirmation" in page.inner_text("#status")
+    page.screenshot(path=str(_artifacts(tmp_path) / "ground-station-confirm.png"))
+    before = _get(page.url + "api/state")["goals"]
+    page.click("#confirm-fly")
+    page.wait_for_selector("#history li[data-status='converged'] >> text=" + REFUSED,
+                           timeout=60_000)
+    after = _get(page.url + "api/state")["goals"]
+    assert abs(after[0][2] - before[0][2] - 1.0) < 0.15  # the fake plan flew: 1 m up
+    assert page.is_hidden("#confirm-box")
+
+    page.fill("#command-input", REFUSED)
+    page.press("#command-input", "Enter")
+    page.click("#confirm-cancel")
+    page.wait_for_selector("#history li[data-status='cancelled']")
+    assert _get(page.url + "api/state")["goals"] == after  # cancelled: nothing moves
+
+
 def _frame_rate(page, window_ms: int) -> float:
     """requestAnimationFrame callbacks per second over ``window_ms``."""
     start = page.evaluate("[window.skysim.frames, performance.now()]")
@@ -157,10 +227,10 @@ def _get(url: str) -> dict:
         return json.loads(reply.read())
 
 
-def _wait_until_up(url: str, process: subprocess.Popen, timeout_s: float = 30.0) -> None:
+def _wait_until_up(url: str, process: subprocess.Popen | None, timeout_s: float = 30.0) -> None:
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
-        if process.poll() is not None:
+        if process is not None and process.poll() is not None:
             raise AssertionError(f"skysim serve exited: {process.stdout.read()}")
         try:
             _get(url + "api/settings")

@@ -25,7 +25,15 @@ from fastapi.staticfiles import StaticFiles
 from skysim.errors import BackendUnavailable, InvalidInput, SkySimError
 from skysim.web import controls, downloads
 from skysim.web.live import LiveSession
-from skysim.web.models import CommandIn, CommandInfo, ErrorOut, PatternIn, SettingsIn, StateOut
+from skysim.web.models import (
+    CommandIn,
+    CommandInfo,
+    ConfirmIn,
+    ErrorOut,
+    PatternIn,
+    SettingsIn,
+    StateOut,
+)
 from skysim.web.stream import handle_message
 
 MAX_BODY_BYTES = 64 * 1024
@@ -76,6 +84,20 @@ def _add_command_routes(app: FastAPI, live: LiveSession) -> None:
     def pattern(body: PatternIn) -> dict[str, Any]:
         """Fly a drawn pattern through the same guard and assignment as a command."""
         return live.pattern(body.points).to_dict()
+
+    @app.post("/api/confirm", response_model=CommandInfo,
+              responses={**_ERRORS, 404: {"model": ErrorOut}, 409: {"model": ErrorOut}})
+    def confirm(body: ConfirmIn) -> Any:
+        """Fly (fly: true) or cancel a local model's plan awaiting confirmation."""
+        with live.lock:
+            record = live.log.get(body.id)
+            if record is None:
+                return JSONResponse({"error": f"no command {body.id}"}, status_code=404)
+            if record.status != "awaiting_confirmation":
+                return JSONResponse({"error": f"command {body.id} is not awaiting "
+                                              f"confirmation (it is {record.status})"},
+                                    status_code=409)
+            return live.confirm(body.id, body.fly).to_dict()
 
     @app.post("/api/stop", response_model=CommandInfo)
     def stop_all() -> dict[str, Any]:

@@ -19,7 +19,8 @@ from skysim.errors import InvalidInput
 from skysim.planners.base import PLANNERS
 from skysim.plugins import load_plugins
 from skysim.safety.base import FILTERS
-from skysim.web.live import MAX_WEB_DRONES, LiveSession, _web_drone_count
+from skysim.web.limits import MAX_WEB_DRONES, web_drone_count
+from skysim.web.live import LiveSession
 from skysim.web.pattern import added_positions
 
 MAX_TIME_SCALE = 20.0
@@ -128,7 +129,7 @@ def _set_backend(live: LiveSession, name: object) -> None:
 
 
 def _set_drones(live: LiveSession, n: object) -> None:
-    n = _web_drone_count(n)
+    n = web_drone_count(n)
     s = live.session
     if n == s.n:
         return

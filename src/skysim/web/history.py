@@ -4,9 +4,13 @@ A record moves through statuses as the live session handles it:
 
     planning -> flying -> converged | stalled | superseded | stopped | interrupted
     planning -> rejected | failed | superseded | stopped | interrupted
+    planning -> awaiting_confirmation -> flying ... | cancelled | superseded | stopped
     held (a "stop all")
 
-Each record says in words what happened (``message``), e.g. "converged in 14.2 s".
+A command of several steps keeps one record; ``steps`` says what became of each step
+(pending, planning, flying, converged, stalled, time_limit, rejected, failed, skipped, ...)
+and ``step`` which one is current. Each record says in words what happened (``message``),
+e.g. "converged in 14.2 s", and carries the plan's read-back line ("read back: ...").
 """
 
 from __future__ import annotations
@@ -17,7 +21,7 @@ from typing import Any
 from skysim.types import Plan
 
 FINAL = ("converged", "stalled", "rejected", "failed", "superseded", "stopped", "interrupted",
-         "held")
+         "held", "cancelled")
 """Statuses after which a record no longer changes."""
 
 
@@ -42,6 +46,9 @@ class CommandRecord:
     applied_s: float | None = None
     convergence_time_s: float | None = None
     message: str = "planning…"
+    read_back: str = ""
+    steps: list[dict[str, str]] = field(default_factory=list)
+    step: int | None = None
 
     @property
     def done(self) -> bool:
@@ -54,6 +61,31 @@ class CommandRecord:
         self.latency_s = float(plan.latency_s)
         self.notes = list(plan.notes)
         self.warnings = list(plan.warnings)
+        self.read_back = read_back_line(plan.notes)
+
+    def set_steps(self, steps: list[tuple[str, str]]) -> None:
+        """Start a command of several steps: (command, read-back) each, the first current."""
+        self.steps = [{"command": text, "status": "pending", "read_back": said}
+                      for text, said in steps]
+        self.step = 0
+
+    def mark_step(self, index: int, status: str, read_back: str | None = None) -> None:
+        """Set step ``index``'s status (and its read-back after a re-plan)."""
+        if 0 <= index < len(self.steps):
+            self.steps[index]["status"] = status
+            if read_back is not None:
+                self.steps[index]["read_back"] = read_back
+
+    def end_steps(self, status: str) -> None:
+        """The command ended: the current step takes ``status`` unless it already has a
+        final one; the steps after it are skipped."""
+        if self.step is None:
+            return
+        current = self.steps[self.step]
+        if current["status"] not in (*FINAL, "time_limit"):
+            current["status"] = status
+        for later in self.steps[self.step + 1:]:
+            later["status"] = "skipped"
 
     def finish(self, status: str, message: str, reason: str = "") -> None:
         """Set a final (or flying) status with its one-line message."""
@@ -69,8 +101,16 @@ class CommandRecord:
             "applied_s": None if self.applied_s is None else round(self.applied_s, 3),
             "convergence_time_s": (None if self.convergence_time_s is None
                                    else round(self.convergence_time_s, 2)),
-            "message": self.message,
+            "message": self.message, "read_back": self.read_back,
+            "steps": [dict(step) for step in self.steps], "step": self.step,
         }
+
+
+def read_back_line(notes: tuple[str, ...] | list[str]) -> str:
+    """The plan's read-back note ("read back: ..."), else a sequence's "N steps: ..." line,
+    else ""."""
+    return next((n for n in notes if n.startswith("read back: ")),
+                next((n for n in notes if n.split(" ", 2)[1:2] == ["steps:"]), ""))
 
 
 class CommandLog:

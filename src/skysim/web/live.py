@@ -4,35 +4,36 @@ A thin shell over the core: each step polls the pending plan (`control.worker`),
 `Session` (filter -> backend -> recorder) and judges the flying command the way
 `Session.command` does (converged within the goal tolerance, stalled, ...). Commands never
 block the loop: while a plan is pending the swarm keeps flying its last goals; a plan that
-fails or is rejected leaves them in force. Every public method takes the one lock, so the
-web handlers (any thread) and the loop thread see a consistent swarm.
+fails or is rejected leaves them in force. A command of several steps flies them in order,
+each re-planned from the current state when the one before it ends (`skysim.web.steps`); a
+local model's plan waits for a person's yes (`skysim.web.confirm`). Every public method
+takes the one lock, so the web handlers (any thread) and the loop thread see a consistent
+swarm.
 """
 
 from __future__ import annotations
 
 import threading
 import time
-from typing import Any
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from skysim.assignment import assigned_goals
 from skysim.config import Config
-from skysim.control.session import STALL_SPEED_MPS, STALL_TIME_S, Session
+from skysim.control.session import Session
 from skysim.control.worker import PendingPlan, submit_plan
-from skysim.errors import InvalidInput, PlanRejected, SkySimError
+from skysim.errors import PlanRejected, SkySimError
 from skysim.guard import check_goals
-from skysim.spawn import check_drone_count
+from skysim.planners.base import Planner
 from skysim.telemetry.recorder import MemoryRecorder
 from skysim.types import Plan
+from skysim.web.confirm import CONFIRM_TIMEOUT_S, AwaitingConfirmation, ConfirmationGate, Parked
+from skysim.web.flight import Flight, tick_stats
 from skysim.web.history import CommandLog, CommandRecord
+from skysim.web.limits import command_text, web_drone_count
 from skysim.web.pattern import pattern_plan
+from skysim.web.steps import StepRun, first_step
 
-MAX_WEB_DRONES = 1000
-"""Largest swarm the ground station streams (the core goes to 10,000)."""
-MAX_COMMAND_CHARS = 2000
-"""Longest command text accepted."""
 MAX_RECORDED_DRONE_TICKS = 4_000_000
 """A recording episode rolls over past this many drone-ticks (~200 MB at float32)."""
 
@@ -41,7 +42,7 @@ class LiveSession:
     """A swarm that flies in real time while commands, drawings and settings come in."""
 
     def __init__(self, config: Config, n: int = 10, *, positions: np.ndarray | None = None,
-                 time_scale: float = 1.0) -> None:
+                 time_scale: float = 1.0, planner: Planner | None = None) -> None:
         self.config = config.validate()
         self.time_scale = float(time_scale)
         self.paused = False
@@ -49,13 +50,14 @@ class LiveSession:
         self.episode = 0
         self.goals_version = 0
         self.lock = threading.RLock()
+        self.gate = ConfirmationGate()
+        self.confirm_timeout_s = CONFIRM_TIMEOUT_S
         self._pending: tuple[CommandRecord, PendingPlan] | None = None
-        self._flying: CommandRecord | None = None
-        self._stopped_since: float | None = None
+        self._flying: Flight | None = None
         self._stats: dict[str, float | None] = {}
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
-        self.session = self._new_session(_web_drone_count(n), positions)
+        self.session = self._new_session(web_drone_count(n), positions, planner)
 
     # -- the loop -------------------------------------------------------------------------
     def start(self) -> None:
@@ -76,6 +78,9 @@ class LiveSession:
         """One control period: apply a finished plan, then tick unless paused."""
         with self.lock:
             self._poll_pending()
+            self._poll_step()
+            if self.gate.parked is not None and self.gate.parked.expired():
+                self._cancel(f"cancelled: not confirmed within {self.confirm_timeout_s:g} s")
             if self.paused:
                 return
             self.session.tick()
@@ -92,15 +97,28 @@ class LiveSession:
     # -- commands ---------------------------------------------------------------------------
     def command(self, text: str) -> CommandRecord:
         """Plan ``text`` off the loop; the record reports what becomes of it."""
-        text = _command_text(text)
+        text = command_text(text)
         with self.lock:
             record = self._add(text, "text")
             self.session.emit("command", text, command=text)
             self._supersede_pending("a newer command was sent")
             s = self.session
-            self._pending = (record, submit_plan(s.planner, text, s.state, s.ctx,
-                                                 self.config.planner.timeout_s))
+            self._pending = (record, submit_plan(self.gate.wrap(s.planner), text, s.state,
+                                                 s.ctx, self.config.planner.timeout_s))
             return record
+
+    def confirm(self, command_id: int, fly: bool) -> CommandRecord:
+        """Fly (``fly``) or cancel the plan of command ``command_id`` awaiting confirmation."""
+        with self.lock:
+            parked = self.gate.take(command_id)
+            if fly:
+                self.session.emit("confirmed", f"confirmed: {parked.record.text}",
+                                  command=parked.record.text, planner=parked.plan.planner)
+                self._apply(parked.record, parked.plan)
+            else:
+                self._cancel(f"cancelled: {parked.plan.planner}'s plan was not confirmed",
+                             parked=parked)
+            return parked.record
 
     def pattern(self, points: object) -> CommandRecord:
         """Fly a drawn pattern (K, 3) m through the guard and the assignment."""
@@ -129,6 +147,14 @@ class LiveSession:
         record, pending = self._pending
         try:
             plan = pending.poll()
+        except AwaitingConfirmation as waiting:
+            self._pending = None
+            plan = self.gate.park(record, waiting.plan, self.confirm_timeout_s).plan
+            self.session.emit("awaiting_confirmation", f"{plan.planner}: {record.text}",
+                              command=record.text, planner=plan.planner,
+                              read_back=record.read_back)
+            self.log.touch()
+            return
         except SkySimError as error:
             self._pending = None
             self._refuse(record, error)
@@ -139,22 +165,48 @@ class LiveSession:
 
     def _apply(self, record: CommandRecord, plan: Plan) -> None:
         record.take_plan(plan)
-        s = self.session
+        several = len(plan.steps) > 1
+        first = first_step(plan) if several else plan
         try:
-            goals = check_goals(plan.goals, s.n, self.config.geofence, landing=plan.landing)
+            goals = self._guarded(first)
         except PlanRejected as error:
             self._refuse(record, error)
             return
-        if not plan.ordered:
-            goals = assigned_goals(s.state.positions, goals)
         self._end_flight("superseded", "superseded by a newer command")
-        self._set_goals(goals)
-        s.emit("plan_applied", f"{plan.planner}: {record.text}", command=record.text,
-               planner=plan.planner, latency_s=plan.latency_s, notes=list(plan.notes),
-               warnings=list(plan.warnings))
-        record.applied_s, self._flying, self._stopped_since = s.time_s, record, None
-        record.finish("flying", f"flying {s.n} drones to the new goals")
+        s = self.session
+        self._fly(record, first, goals)
+        record.applied_s = s.time_s
+        steps = StepRun.begin(record, plan, s.planner, self.config.sim.max_time_s,
+                              s.time_s) if several else None
+        self._flying = Flight(record, s.time_s, steps)
+        record.finish("flying", steps.label() if steps is not None
+                      else f"flying {s.n} drones to the new goals")
         self.log.touch()
+
+    def _guarded(self, plan: Plan) -> np.ndarray:
+        """``plan``'s goals through the guard, assigned to drones: (N, 3) m in drone order."""
+        s = self.session
+        goals = check_goals(plan.goals, s.n, self.config.geofence, landing=plan.landing)
+        return goals if plan.ordered else assigned_goals(s.state.positions, goals)
+
+    def _fly(self, record: CommandRecord, plan: Plan, goals: np.ndarray) -> None:
+        """Make ``goals`` (N, 3) m current and log "plan_applied" (one segment per step)."""
+        self._set_goals(goals)
+        self.session.emit("plan_applied", f"{plan.planner}: {plan.command}",
+                          command=plan.command, planner=plan.planner,
+                          latency_s=plan.latency_s, notes=list(plan.notes),
+                          warnings=list(plan.warnings), of=record.text)
+
+    def _cancel(self, message: str, status: str = "cancelled",
+                parked: Parked | None = None) -> None:
+        """Drop the plan awaiting confirmation (``parked``, else the gate's, if any):
+        nothing of it is flown."""
+        parked = parked or self.gate.drop()
+        if parked is not None:
+            parked.cancel(message, status)
+            self.session.emit("plan_failed", message, command=parked.record.text,
+                              reason=message)
+            self.log.touch()
 
     def _refuse(self, record: CommandRecord, error: SkySimError) -> None:
         rejected = isinstance(error, PlanRejected)
@@ -169,50 +221,63 @@ class LiveSession:
         state, sim = self.session.state, self.config.sim
         error = np.linalg.norm(state.positions - self.session.goals, axis=1)
         speeds = np.linalg.norm(state.velocities, axis=1)
-        self._stats = _tick_stats(state.positions, speeds, error, sim.goal_tolerance_m)
-        if self._flying is not None:
-            self._note_traffic(self._flying)
-            self._judge_flight(error, float(speeds.max(initial=0.0)))
+        self._stats = tick_stats(state.positions, speeds, error, sim.goal_tolerance_m)
+        flight = self._flying
+        if flight is not None:
+            if flight.note_traffic(self.session.traffic):
+                self.log.touch()
+            if not flight.replanning:
+                self._judge_flight(flight, error, float(speeds.max(initial=0.0)))
         recorder = self.session.recorder
         if isinstance(recorder, MemoryRecorder) and recorder.ticks * state.n > \
                 MAX_RECORDED_DRONE_TICKS:
             self.session.recorder = MemoryRecorder(dtype=np.float32)
             self.episode += 1
 
-    def _note_traffic(self, record: CommandRecord) -> None:
-        """Show the filter's traffic mode among the flying command's notes (one line, the
-        latest: "planning routes", then the verdict); plain reactive flight is no news."""
-        traffic = self.session.traffic
-        if traffic is None or traffic == "reactive":
-            return
-        line = f"traffic: {traffic}"
-        if line not in record.notes:
-            record.notes = [n for n in record.notes if not n.startswith("traffic: ")] + [line]
-            self.log.touch()
+    def _judge_flight(self, flight: Flight, error: np.ndarray, moving: float) -> None:
+        """Once the current goals are done with, the next step starts or the command ends.
 
-    def _judge_flight(self, error: np.ndarray, moving: float) -> None:
-        record, sim, now = self._flying, self.config.sim, self.session.time_s
-        assert record is not None and record.applied_s is not None
-        if error.max(initial=0.0) <= sim.goal_tolerance_m:
-            took = now - record.applied_s
-            record.convergence_time_s = took
-            self.session.emit("converged", f"converged in {took:.1f} s",
-                              convergence_time_s=took)
-            self._end_flight("converged", f"converged in {took:.1f} s")
+        error: (N,) m, each drone's distance to its goal; moving: fastest speed, m/s.
+        """
+        s = self.session
+        verdict = flight.verdict(error, moving, s.time_s, self.config.sim, s.emit)
+        if verdict is None:
             return
-        self._stopped_since = None if moving > STALL_SPEED_MPS else (self._stopped_since or now)
-        if self._stopped_since is not None and now - self._stopped_since >= STALL_TIME_S:
-            short = int((error > sim.goal_tolerance_m).sum())
-            reason = (f"stalled: {short} drone(s) stopped short of their goals "
-                      f"(max error {error.max():.2f} m)")
-            self.session.emit("stalled", reason, reason=reason)
-            self._end_flight("stalled", reason, reason)
+        if flight.more_steps and flight.steps is not None:
+            flight.steps.advance(flight.record, verdict[0], s.state, s.ctx,
+                                 self.config.planner.timeout_s)
+            self.log.touch()
+        else:
+            self._end_flight(*flight.final(verdict, s.time_s))
+
+    def _poll_step(self) -> None:
+        """Fly the next step's goals once re-planned; a failed re-plan ends the command."""
+        flight = self._flying
+        if flight is None or flight.steps is None or flight.steps.pending is None:
+            return
+        steps = flight.steps
+        try:
+            plan = steps.pending.poll()
+            if plan is None:
+                return
+            goals = self._guarded(plan)
+        except SkySimError as error:
+            status, message, reason = steps.failed(flight.record, error)
+            kind = "plan_rejected" if status == "rejected" else "plan_failed"
+            self.session.emit(kind, reason, command=steps.text, reason=reason)
+            self._end_flight(status, message, reason)
+            return
+        steps.started(flight.record, plan, self.session.time_s)
+        flight.stopped_since = None
+        self._fly(flight.record, plan, goals)
+        self.log.touch()
 
     # -- helpers ------------------------------------------------------------------------------
     def _add(self, text: str, source: str) -> CommandRecord:
         return self.log.add(text, source, self.session.time_s)
 
     def _supersede_pending(self, reason: str, status: str = "superseded") -> None:
+        self._cancel(reason, status)
         if self._pending is not None:
             record, _ = self._pending
             self._pending = None  # the worker thread is abandoned (a daemon)
@@ -221,25 +286,33 @@ class LiveSession:
 
     def _end_flight(self, status: str, message: str, reason: str = "") -> None:
         if self._flying is not None:
-            self._flying.finish(status, message, reason)
-            self._flying = None
+            record, self._flying = self._flying.record, None
+            record.end_steps(status)
+            record.finish(status, message, reason)
             self.log.touch()
 
     def _set_goals(self, goals: np.ndarray) -> None:
         self.session.goals = goals
         self.goals_version += 1
 
-    def _new_session(self, n: int, positions: np.ndarray | None) -> Session:
+    def _new_session(self, n: int, positions: np.ndarray | None,
+                     planner: Planner | None = None) -> Session:
+        """A new `Session` (episode); it keeps the current planner unless given one."""
         recorder = MemoryRecorder(dtype=np.float32)
-        return Session(self.config, n, positions, recorder=recorder)
+        current = getattr(self, "session", None)
+        planner = planner or (current.planner if current is not None else None)
+        return Session(self.config, n, positions, recorder=recorder, planner=planner)
 
     @property
     def status(self) -> str:
-        """What the swarm is doing in one word: paused, planning, flying or holding."""
+        """What the swarm is doing in one word: paused, planning, confirming (a plan awaits
+        a person's yes), flying or holding."""
         if self.paused:
             return "paused"
         if self._pending is not None:
             return "planning"
+        if self.gate.parked is not None:
+            return "confirming"
         return "flying" if self._flying is not None else "holding"
 
     @property
@@ -247,27 +320,3 @@ class LiveSession:
         """Last tick's d_min_m, speed_max_mps, speed_mean_mps, error_max_m, at_goal."""
         return dict(self._stats)
 
-
-def _tick_stats(positions: np.ndarray, speeds: np.ndarray, error: np.ndarray,
-                tolerance: float) -> dict[str, Any]:
-    d_min = (float(cKDTree(positions).query(positions, k=2)[0][:, 1].min())
-             if len(positions) > 1 else None)
-    return {"d_min_m": d_min, "speed_max_mps": float(speeds.max()),
-            "speed_mean_mps": float(speeds.mean()), "error_max_m": float(error.max()),
-            "at_goal": int((error <= tolerance).sum())}
-
-
-def _web_drone_count(n: object) -> int:
-    n = check_drone_count(n)
-    if n > MAX_WEB_DRONES:
-        raise InvalidInput(f"the ground station flies at most {MAX_WEB_DRONES} drones, got {n}")
-    return n
-
-
-def _command_text(text: object) -> str:
-    if not isinstance(text, str) or not text.strip():
-        raise InvalidInput("the command text is empty; try \"Form a circle of radius 2 m\"")
-    if len(text) > MAX_COMMAND_CHARS:
-        raise InvalidInput(f"the command is {len(text)} characters; the limit is "
-                           f"{MAX_COMMAND_CHARS}")
-    return text.strip()

@@ -6,7 +6,7 @@ from typing import Annotated, Any
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from skysim.web.live import MAX_COMMAND_CHARS, MAX_WEB_DRONES
+from skysim.web.limits import MAX_COMMAND_CHARS, MAX_WEB_DRONES
 from skysim.web.pattern import MAX_PATTERN_POINTS
 
 Point = Annotated[list[float], Field(min_length=3, max_length=3)]
@@ -27,6 +27,15 @@ class PatternIn(BaseModel):
     points: list[Point] = Field(min_length=1, max_length=MAX_PATTERN_POINTS)
 
 
+class ConfirmIn(BaseModel):
+    """A person's answer to a plan awaiting confirmation (a local model's); strict: only a
+    JSON true flies ("yes" or 1 is refused, not read as true)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True)
+    id: int = Field(description="the command's id")
+    fly: bool = Field(description="true: fly the plan; false: cancel it (nothing moves)")
+
+
 class SettingsIn(BaseModel):
     """Settings to change; leave a field out (or null) to keep it."""
 
@@ -41,14 +50,24 @@ class SettingsIn(BaseModel):
                                      description="simulated seconds per wall second")
 
 
+class StepInfo(BaseModel):
+    """One step of a command of several ("take off, then form a circle, then land")."""
+
+    command: str
+    status: str = Field(description="pending, planning, flying, converged, stalled, "
+                                    "time_limit, rejected, failed, skipped, superseded, ...")
+    read_back: str = Field("", description="what the step flies, in words")
+
+
 class CommandInfo(BaseModel):
     """One command and what became of it."""
 
     id: int
     text: str
     source: str = Field(description="text, canvas or control")
-    status: str = Field(description="planning, flying, converged, stalled, rejected, failed, "
-                                    "superseded, stopped, interrupted or held")
+    status: str = Field(description="planning, awaiting_confirmation, flying, converged, "
+                                    "stalled, rejected, failed, cancelled, superseded, "
+                                    "stopped, interrupted or held")
     submitted_s: float
     planner: str | None
     latency_s: float | None
@@ -58,6 +77,9 @@ class CommandInfo(BaseModel):
     applied_s: float | None
     convergence_time_s: float | None
     message: str = Field(description="what happened, in words: 'converged in 14.2 s'")
+    read_back: str = Field("", description="the plan read back in words ('read back: ...')")
+    steps: list[StepInfo] = Field([], description="each step, for a command of several")
+    step: int | None = Field(None, description="index of the current step in steps")
 
 
 class ErrorOut(BaseModel):
@@ -74,7 +96,7 @@ class StateOut(BaseModel):
     t: float
     n: int
     episode: int
-    status: str
+    status: str = Field(description="paused, planning, confirming, flying or holding")
     filter: str
     positions: list[list[float]]
     goals: list[list[float]] = []

@@ -5,6 +5,7 @@ import { call, stream } from "./api.js";
 import { View3D } from "./view3d.js";
 import { TimePlot, drawLatency } from "./plots.js";
 import { DrawPad } from "./draw.js";
+import { renderCurrent, renderHistory } from "./commands.js";
 
 const $ = (id) => document.getElementById(id);
 const view = new View3D($("view3d"));
@@ -13,7 +14,7 @@ const pad = new DrawPad($("draw"), (points) => {
   panelsDirty = true;
 });
 const hooks = (window.skysim = { frames: 0, fps: 0, frame: null, settings: null });
-let log = [], sent = [], recall = 0, plots = null, panelsDirty = true;
+let log = [], sent = [], recall = 0, plots = null, panelsDirty = true, current = null;
 
 function showError(error) { $("error").textContent = error ? String(error.message || error) : ""; }
 
@@ -50,27 +51,9 @@ function applySettings(s) {
 
 function renderLog(entries) {
   log = entries;
-  $("history").replaceChildren(...entries.slice(-30).map((c) => {
-    const li = document.createElement("li");
-    li.dataset.id = c.id; li.dataset.status = c.status;
-    const latency = c.latency_s == null ? "" : ` · ${seconds(c.latency_s)}`;
-    const parts = [
-      el("div", "text", c.text),
-      el("div", "meta", `${c.planner || c.source}${latency} · t = ${c.submitted_s.toFixed(1)} s`),
-      ...c.notes.map((n) => el("div", "meta", `note: ${n}`)),
-      ...c.warnings.map((w) => el("div", "warn", `warning: ${w}`)),
-      el("div", "outcome", c.message),
-    ];
-    parts[parts.length - 1].dataset.status = c.status;
-    li.append(...parts);
-    return li;
-  }));
-  $("history").scrollTop = $("history").scrollHeight;
+  renderHistory($("history"), entries);
+  current = renderCurrent($("current"), entries);
 }
-
-function seconds(s) { return s < 1 ? `${(s * 1e3).toFixed(1)} ms` : `${s.toFixed(1)} s`; }
-
-function el(tag, cls, text) { const e = document.createElement(tag); e.className = cls; e.textContent = text; return e; }
 
 function onFrame(frame) {
   if (frame.type !== "state") { if (frame.type === "error") showError(frame.error); return; }
@@ -92,7 +75,8 @@ function onFrame(frame) {
   }
   const last = log[log.length - 1];
   const words = frame.status === "planning" ? "planning… holding last goals"
-    : frame.status === "holding" && last ? last.message : frame.status;
+    : frame.status === "confirming" ? "awaiting confirmation… holding last goals"
+      : frame.status === "holding" && last ? last.message : frame.status;
   $("status").textContent = words; $("status").dataset.status = frame.status;
   if (plots) {
     plots.dmin.add(frame.t, { d: st.d_min_m });
@@ -158,6 +142,9 @@ function bind() {
   $("pause").addEventListener("click", () => changeSettings({ paused: !hooks.settings.paused }));
   $("reset").addEventListener("click", () => act("POST", "/api/reset"));
   $("stop-all").addEventListener("click", () => act("POST", "/api/stop"));
+  for (const [id, fly] of [["confirm-fly", true], ["confirm-cancel", false]]) {
+    $(id).addEventListener("click", () => current && act("POST", "/api/confirm", { id: current.id, fly }));
+  }
   $("draw-undo").addEventListener("click", () => pad.undo());
   $("draw-clear").addEventListener("click", () => pad.clear());
   $("draw-send").addEventListener("click", async () => {
