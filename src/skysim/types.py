@@ -48,7 +48,8 @@ class SwarmState:
 class PlanStep:
     """One step of a command of several ("take off, then form a circle, then land").
 
-    goals: (N, 3) m, world, in drone order (each step starts from the previous one's goals).
+    goals: (N, 3) m, world, planned from the previous step's goals; row i is drone i's when
+        ``ordered`` (and every step before was ordered), otherwise formation slots.
     """
 
     command: str
@@ -56,11 +57,13 @@ class PlanStep:
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
     spec: dict[str, Any] = field(default_factory=dict)
+    ordered: bool = True
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-able form: command, goals, notes, warnings, spec."""
+        """JSON-able form: command, goals, ordered, notes, warnings, spec."""
         return {"command": self.command, "goals": np.round(self.goals, 6).tolist(),
-                "notes": list(self.notes), "warnings": list(self.warnings), "spec": self.spec}
+                "ordered": self.ordered, "notes": list(self.notes),
+                "warnings": list(self.warnings), "spec": self.spec}
 
 
 @dataclass(frozen=True)

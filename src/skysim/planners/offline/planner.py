@@ -12,7 +12,6 @@ import time
 
 import numpy as np
 
-from skysim.assignment import assigned_goals
 from skysim.config import Config
 from skysim.errors import NotFlown, PlanRejected, SkySimError
 from skysim.formations import (
@@ -45,7 +44,9 @@ class OfflinePlanner:
         """Goals (N, 3) m, world frame, for ``command`` given ``state``.
 
         A command of several steps is planned step by step, each from the goals of the one
-        before (guarded and assigned to drones), and returns them all in ``Plan.steps``.
+        before (each step guarded), and returns them all in ``Plan.steps``. Slots are not
+        assigned to drones between steps (a Hungarian solve per step would cost a second at
+        N = 1000): a flight re-plans each step from where the drones are.
         Raises `CommandNotUnderstood` (language) or `PlanRejected` (impossible geometry).
         """
         start = time.perf_counter()
@@ -59,9 +60,8 @@ class OfflinePlanner:
                 goals = check_goals(plan.goals, state.n, ctx.geofence, landing=plan.landing)
             except SkySimError as error:
                 raise type(error)(f"step {number} ('{text}'): {error}") from None
-            if not plan.ordered:
-                goals = assigned_goals(current.positions, goals)
-            steps.append(PlanStep(text, goals, plan.notes, plan.warnings, plan.spec))
+            steps.append(PlanStep(text, goals, plan.notes, plan.warnings, plan.spec,
+                                  plan.ordered))
             current = SwarmState.at_rest(goals)
         return _sequence_plan(command, self.name, steps, time.perf_counter() - start)
 
@@ -88,7 +88,8 @@ def _sequence_plan(command: str, planner: str, steps: list[PlanStep], latency_s:
     said = "; ".join(f"{k}. {describe(spec)}" for k, spec in enumerate(specs, 1))
     warnings = tuple(f"step {k}: {w}" for k, step in enumerate(steps, 1) for w in step.warnings)
     spec = {"kind": "steps", "action": specs[-1].get("action"), "steps": specs}
-    return Plan(command=command, planner=planner, goals=steps[-1].goals, ordered=True,
+    ordered = all(step.ordered for step in steps)
+    return Plan(command=command, planner=planner, goals=steps[-1].goals, ordered=ordered,
                 latency_s=latency_s, notes=(f"{len(steps)} steps: {said}",),
                 warnings=warnings, spec=spec, steps=tuple(steps))
 
