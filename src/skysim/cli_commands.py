@@ -62,9 +62,18 @@ def handle_plan(args: argparse.Namespace) -> int:
     print(f"planned {n} goals in {plan.latency_s * 1e3:.1f} ms ({plan.planner})")
     for line in (*plan.notes, *(f"warning: {w}" for w in plan.warnings)):
         print(f"  {line}")
-    for i, (x, y, z) in enumerate(goals):
-        print(f"  drone {i:>4}: x {x:8.3f}  y {y:8.3f}  z {z:7.3f}  m")
+    for k, step in enumerate(plan.steps[:-1], 1):
+        print(f"  step {k}: {step.command}")
+        _print_goals(step.goals, "slot" if not step.ordered else "drone")
+    if plan.steps:
+        print(f"  step {len(plan.steps)}: {plan.steps[-1].command}")
+    _print_goals(goals, "drone")
     return 0
+
+
+def _print_goals(goals: np.ndarray, row: str) -> None:
+    for i, (x, y, z) in enumerate(goals):
+        print(f"  {row} {i:>4}: x {x:8.3f}  y {y:8.3f}  z {z:7.3f}  m")
 
 
 def add_run(commands: argparse._SubParsersAction) -> None:
