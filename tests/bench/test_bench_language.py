@@ -309,3 +309,15 @@ def test_cli_category_filter_and_json_to_stdout(capsys):
     assert cli_main(["bench", "language", "--cases", str(FIXTURE), "--category",
                      "poetry"]) == 2
     assert "unknown category 'poetry'" in capsys.readouterr().err
+
+
+def test_per_category_sampling_is_even_and_stable():
+    from skysim.bench.language import sample_cases
+    from skysim.bench.language_cases import load_cases
+
+    cases = load_cases()
+    sample = sample_cases(cases, 8)
+    counts = {}
+    for case in sample:
+        counts[case.category] = counts.get(case.category, 0) + 1
+    assert set(counts.values()) == {8} and sample == sample_cases(cases, 8)

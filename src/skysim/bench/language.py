@@ -192,6 +192,23 @@ def select_cases(cases: Sequence[Case], categories: str | None) -> list[Case]:
     return chosen
 
 
+def sample_cases(cases: Sequence[Case], per_category: int | None) -> list[Case]:
+    """At most ``per_category`` cases of each category, evenly spread over the file (the same
+    ones every time), for planners too slow for every case (a local LLM on a CPU)."""
+    if not per_category:
+        return list(cases)
+    if per_category < 1:
+        raise InvalidInput(f"--per-category must be at least 1, got {per_category}")
+    by_category: dict[str, list[Case]] = {}
+    for case in cases:
+        by_category.setdefault(case.category, []).append(case)
+    keep = set()
+    for group in by_category.values():
+        stride = max(1, len(group) // per_category)
+        keep |= {case.id for case in group[::stride][:per_category]}
+    return [case for case in cases if case.id in keep]
+
+
 def build_parser(prog: str = "bench_language") -> argparse.ArgumentParser:
     """Options of ``skysim bench language``."""
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
@@ -201,6 +218,8 @@ def build_parser(prog: str = "bench_language") -> argparse.ArgumentParser:
     parser.add_argument("--cases", metavar="FILE",
                         help="TOML file of [[case]] tables (default: the packaged cases)")
     parser.add_argument("--category", metavar="C[,C...]", help="only these categories")
+    parser.add_argument("--per-category", type=int, metavar="K",
+                        help="at most K cases per category, evenly spread (for slow planners)")
     parser.add_argument("--failures", action="store_true",
                         help="list each failing case's id, command and reason")
     add_json_option(parser)
@@ -212,7 +231,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "bench_language") -> int
     """Run the benchmark from the command line; progress lines go to stderr."""
     args = build_parser(prog).parse_args(argv)
     config = llm_config_from_args(Config(), args).validate()
-    cases = select_cases(load_cases(args.cases), args.category)
+    cases = sample_cases(select_cases(load_cases(args.cases), args.category),
+                         args.per_category)
     report = run_language_bench(_names(args.planner, "--planner"), cases, config, progress)
     written = emit_report(report, format_table(report, args.failures), args.json)
     if written:
