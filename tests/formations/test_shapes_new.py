@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from fitting import assert_fits_and_spaced
 from scipy.integrate import quad
 
 from skysim.config import Geofence
@@ -363,12 +364,8 @@ def test_a_letter_without_text_is_rejected_by_the_layout():
 def test_default_new_flat_shapes_fit_and_are_at_least_a_metre_apart(name, plane, n):
     formation = build_formation(FormationSpec(name, dict(EXTRA.get(name, {})), plane=plane),
                                 n, FENCE, 0.8)
+    assert_fits_and_spaced(formation, FENCE)
     points = formation.points
-    assert np.all(points >= np.array(FENCE.lower)) and np.all(points <= np.array(FENCE.upper))
-    assert points[:, 2].min() >= FENCE.min_safe_altitude_m - 1e-9
-    assert not any("geofence" in w or "fit" in w for w in formation.warnings)
-    if not any("largest that fits" in note for note in formation.notes):
-        assert formation.min_spacing_m >= 1.0 - 1e-9
     if plane == "vertical":
         np.testing.assert_allclose(points[:, 0], 0.0, atol=1e-12)
 

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from fitting import assert_fits_and_spaced
 
 from skysim.config import Geofence
 from skysim.formations import shapes
@@ -163,12 +164,7 @@ def test_impossible_parameters_raise_value_error(make, message):
 @pytest.mark.parametrize("n", [1, 2, 3, 4, 6, 10, 20, 30, 100, 1000])
 def test_default_solids_fit_and_are_at_least_a_metre_apart(name, n):
     formation = build_formation(FormationSpec(name), n, FENCE, 0.8)
-    points = formation.points
-    assert np.all(points >= np.array(FENCE.lower)) and np.all(points <= np.array(FENCE.upper))
-    assert points[:, 2].min() >= FENCE.min_safe_altitude_m - 1e-9
-    assert not any("geofence" in w or "fit" in w for w in formation.warnings)
-    if not any("largest that fits" in note for note in formation.notes):
-        assert formation.min_spacing_m >= 1.0 - 1e-9
+    assert_fits_and_spaced(formation, FENCE)
 
 
 @pytest.mark.parametrize("name", ["cylinder", "tetrahedron"])

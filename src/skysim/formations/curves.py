@@ -59,15 +59,21 @@ def rectangle(n: int, length: float | None = None, width: float | None = None,
     either(spacing, length=length, width=width)
     if spacing is not None:
         length = size_for_spacing(lambda m, a: rectangle(m, 2.0 * a, a), n, spacing) * 2.0
-    if length is None:
-        width = positive("width", 2.0 if width is None else width)
-        length = 2.0 * width
-    length = positive("length", length)
-    width = length / 2.0 if width is None else positive("width", width)
+    length, width = _two_to_one(length, width, ("length", "width"))
     corners = np.array([[1.0, 1.0], [-1.0, 1.0], [-1.0, -1.0], [1.0, -1.0]]) * [
         length / 2.0, width / 2.0]
     per = None if n <= 4 else apportion_each(n, np.array([length, width] * 2)) - 1
     return flat(outline(corners, np.arange(4), n, per=per))
+
+
+def _two_to_one(long: float | None, short: float | None, names: tuple[str, str]
+                ) -> tuple[float, float]:
+    """The two sizes, m: 4.0 × 2.0 by default; one given, the other in that 2:1 ratio."""
+    if long is None:
+        short = positive(names[1], 2.0 if short is None else short)
+        return 2.0 * short, short
+    long = positive(names[0], long)
+    return long, long / 2.0 if short is None else positive(names[1], short)
 
 
 def ellipse(n: int, width: float | None = None, depth: float | None = None,
@@ -81,11 +87,7 @@ def ellipse(n: int, width: float | None = None, depth: float | None = None,
     either(spacing, width=width, depth=depth)
     if spacing is not None:
         width = size_for_spacing(lambda m, a: ellipse(m, 2.0 * a, a), n, spacing) * 2.0
-    if width is None:
-        depth = positive("depth", 2.0 if depth is None else depth)
-        width = 2.0 * depth
-    width = positive("width", width)
-    depth = width / 2.0 if depth is None else positive("depth", depth)
+    width, depth = _two_to_one(width, depth, ("width", "depth"))
     a, b = depth / 2.0, width / 2.0
     return flat(even_on_curve(lambda t: np.column_stack([a * np.cos(t), b * np.sin(t)]), n))
 
