@@ -162,3 +162,19 @@ def test_refusal_names_what_was_understood_and_what_was_not():
     with pytest.raises(CommandNotUnderstood,
                        match='understood a circle of radius 2 m, but not "wobbly"'):
         parse_command("form a wobbly circle of radius 2 m")
+
+
+@pytest.mark.parametrize("text,why", [
+    ("form a circle and a line", "one formation at a time"),
+    ("put half the drones in a circle", "part of the swarm"),
+    ("form a circle with 3 of the drones", "part of the swarm"),
+    ("reduce the size by", "cut off"),
+])
+def test_two_formations_or_part_of_the_swarm_are_refused(text, why):
+    with pytest.raises(CommandNotUnderstood, match=why):
+        OfflinePlanner().plan(text, _state(), PlanContext())
+
+
+def test_shape_adjectives_still_describe_one_formation():
+    assert parse_command("form a square pyramid").shape == "pyramid"
+    assert parse_command("line up in a grid").shape == "grid"

@@ -70,8 +70,17 @@ def unused_spans(scan: Scan) -> list[str]:
     return [" ".join(span) for span in spans]
 
 
+_DANGLING = {"by", "to", "at", "of", "from", "with", "and", "than", "into", "until", "about"}
+
+
 def check_coverage(scan: Scan, understood: str) -> None:
-    """Raise `CommandNotUnderstood` naming what was left over; ``understood`` reads back."""
+    """Raise `CommandNotUnderstood` naming what was left over; ``understood`` reads back.
+
+    A command that stops on a word waiting for more ("shrink by", "climb to") is cut off."""
+    words = [i for i, t in enumerate(scan.tokens) if t.text not in ",.!;:?'\")]"]
+    if words and scan.word(words[-1]) in _DANGLING and words[-1] not in scan.used:
+        raise CommandNotUnderstood(f"understood {understood}, but the command stops at "
+                                   f"'{scan.word(words[-1])}': it seems cut off")
     left = unused_spans(scan)
     if not left:
         return

@@ -161,6 +161,7 @@ def _names_current(words: Scan, i: int) -> bool:
 def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
     ranked = sorted(mentions, key=lambda m: lx.SHAPE_PRIORITY.index(m.shape))
     chosen = ranked[0]
+    _check_one_shape(words, mentions, chosen)
     for mention in mentions:
         words.use_span(mention.index, mention.index + len(mention.word.split()))
     words.use(*(i for i, t in enumerate(words.tokens) if t.text in _SHAPE_VERBS))
@@ -172,6 +173,21 @@ def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
         draft.notes.insert(0, f"read the shape as a {chosen.shape} "
                               f"('{', '.join(others)}' taken as describing it)")
     return ParseResult(spec, tuple(draft.notes), tuple(draft.warnings), draft.drones)
+
+
+def _check_one_shape(words: Scan, mentions: list[ShapeMention], chosen: ShapeMention) -> None:
+    """A second shape may only describe the chosen one ("square pyramid", "ring formation",
+    "line up in a grid"); "a circle and a line" is two formations and is refused."""
+    for other in mentions:
+        end = other.index + len(other.word.split())
+        label = f"{other.word} {words.word(end)}" in lx.PREFIX_ROLES  # "ring radius"
+        if other.shape == chosen.shape or other.word == "line up" or label:
+            continue
+        between = {words.word(j) for j in range(min(end, chosen.index), max(end, chosen.index))}
+        if other.index < chosen.index and between <= {"", "-", "shaped", "based"}:
+            continue  # an adjective right before the chosen shape
+        raise CommandNotUnderstood(f"understood both a {chosen.shape} and a {other.shape}: one "
+                                   "formation at a time (for one after the other, say 'then')")
 
 
 def _implied_shape(words: Scan) -> str | None:

@@ -225,7 +225,11 @@ def _count(scan: Scan, q: Quantity) -> str | None:
     if q.bare and scan.word(q.end) == "concentric" and scan.word(q.end + 1) in lx.COUNT_NOUNS:
         return "rings"  # "two concentric rings"
     if q.bare and scan.word(q.end) == "of" and scan.word(q.end + 1) in ("you", "us", "them"):
-        return "drones"  # "the eight of you"
+        return "drones" if q.is_count() else "subset"  # "the eight of you", "half of you"
+    j = q.end + (1 if scan.word(q.end) == "of" else 0)
+    if q.bare and scan.word(j) in ("the", "your", "our") and scan.word(j + 1) in lx.COUNT_NOUNS \
+            and lx.COUNT_NOUNS[scan.word(j + 1)] == "drones":
+        return "subset"  # "half the drones", "3 of the drones"
     if q.is_count() and scan.word(q.start - 1) == "of" and scan.word(q.start - 2) in \
             lx.SHAPE_WORDS and scan.word(q.end) in ("", ",", ".", "drones", "at", "with"):
         return "drones"  # "a grid of 16"

@@ -173,6 +173,10 @@ def _ordered(bounds: list[Bound]) -> list[Bound]:
 def _apply(draft: ShapeDraft, bound: Bound) -> bool:
     """Use ``bound`` in the draft; False when nothing tells what it measures."""
     q, role = bound.quantity, _resolve(draft, bound)
+    if role == "subset":
+        raise CommandNotUnderstood(f"understood a {draft.shape} for part of the swarm ("
+                                   f"{_said(q)} of the drones): every command is for the whole "
+                                   "swarm")
     if role == "drones":
         draft.drones = _whole(q, "number of drones")
     elif role == "altitude":
