@@ -45,9 +45,11 @@ _AXIS_VECTORS = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0
 
 def movement(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
     match = find_point(scan)
-    if match is not None and match.note is None and action != "hold":
+    to_origin = match is not None and match.note is not None and any(
+        scan.has(f"to the {place}") for place in ("origin", "centre", "center", "middle"))
+    if match is not None and (match.note is None or to_origin) and action != "hold":
         scan.use(*match.tokens, *match.used)
-        for word in ("centre", "center", "centroid", "middle"):
+        for word in ("centre", "center", "centroid", "middle", "back to"):
             scan.use_phrase(word)
         return RelativeSpec("move_to", point=match.point)
     target = _altitude_target(scan)
