@@ -46,7 +46,9 @@ def _shape(spec: dict[str, Any]) -> str:
         text += f" centred at ({_number(center[0])}, {_number(center[1])})"
     if spec.get("altitude") is not None:
         text += f" at {_number(spec['altitude'])} m"
-    if spec.get("plane") == "vertical":
+    if spec.get("shape") == "line" and spec.get("axis"):
+        text += f" along {spec['axis']}"
+    elif spec.get("plane") == "vertical":
         text += f" in a vertical plane (normal {spec.get('axis') or 'x'})"
     return text
 

@@ -13,6 +13,10 @@ VERB_GROUPS = {"takeoff": {"takeoff", "climb"}, "land": {"land", "descend", "mov
                 "move"}}
 
 
+_ABOUT_CENTRE = ("about its centroid", "around its centroid", "about its centre",
+                 "about its center", "around its centre", "around its center",
+                 "about the centroid", "around the centroid", "about the centre of the formation",
+                 "about the formation's centre")
 _ACTION_WORDS = {
     "swap": ("opposite number", "across the centre", "across the center", "across the middle",
              "opposite", "across", "directly", "partner", "counterpart", "whoever",
@@ -20,8 +24,10 @@ _ACTION_WORDS = {
              "other side", "far side", "opposite side"),
     "converge": ("point", "spot", "single", "one", "together", "centre", "center", "same",
                  "middle", "common"),
-    "scale": ("times", "the size", "size", "as big", "as large", "factor", "by a factor"),
-    "rotate": ("around", "round", "about face"),
+    "rotate": ("around", "round", "about face", *_ABOUT_CENTRE),
+    "scale": ("times", "the size", "size", "as big", "as large", "factor", "by a factor",
+              *_ABOUT_CENTRE),
+    "mirror": _ABOUT_CENTRE,
 }
 
 

@@ -46,6 +46,7 @@ HALT_VERBS = frozenset({"stop", "cancel", "abort", "quit", "cease", "halt"})
 _HALT_OBJECTS = frozenset({"that", "it", "this", "everything", "all", "last", "previous",
                            "current", "command", "order", "mission", "manoeuvre",
                            "maneuver", "motion", "movement", "flight", "plan", "the"})
+_ADDRESSEES = frozenset({"you", "we", "u", "ya", "everyone", "everybody", "all", "the"})
 _GREETINGS = frozenset({"hi", "hey", "hello", "there", "ok", "okay", "so", "guys", "team",
                         "drones", "now", "right", "alright", ",", "!", ".", "please", "folks"})
 _POLITE = frozenset({"please", "kindly", "now", "just", "lot", "all", "guys", "drones",
@@ -80,7 +81,7 @@ def _polite_request(scan: Scan) -> bool:
     start = 0
     while scan.word(start) in _GREETINGS:
         start += 1
-    if scan.word(start) not in MODALS or scan.word(start + 1) not in ("you", "we", "u", "ya"):
+    if scan.word(start) not in MODALS or scan.word(start + 1) not in _ADDRESSEES:
         return False
     j = start + 2
     while scan.word(j) in _POLITE:

@@ -24,7 +24,8 @@ _DIR_FILLERS = {"by", "of", "the", "to", "a", "an", "about", "roughly", "exactly
 _TARGET_LEADS = {"to", "at"}
 
 
-_TARGET_SKIP = {"a", "an", "the", "of", "height", "altitude", "elevation", "level", "new",
+_TARGET_SKIP = {"a", "an", "the", "of", "height", "altitude", "elevation", "level", "new", "alt",
+                "z", "=",
                 "flight", "hover", "hovering"}
 
 
@@ -32,7 +33,8 @@ _TARGET_WORDS = ("above the ground", "off the ground", "above ground", "altitude
                  "high", "elevation")
 
 
-_TARGET_MARKS = {"height", "altitude", "elevation", "level", "new", "flight", "hover",
+_TARGET_MARKS = {"height", "altitude", "elevation", "alt", "z", "=", "level", "new", "flight",
+                 "hover",
                  "hovering", "up", "down", "upward", "upwards", "downward", "downwards",
                  "higher", "lower", "to", "at"}
 
@@ -45,6 +47,12 @@ _AXIS_VECTORS = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0
 
 def movement(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
     match = find_point(scan)
+    if match is not None and match.note is None and scan.word(min(match.tokens or {0}) - 1) \
+            == "by" and action != "hold":  # "translate by (1, -1, 0.5) m": an offset
+        scan.use(min(match.tokens) - 1, *match.tokens, *match.used)
+        scan.use(*(k for k in (max(match.tokens) + 1,) if scan.word(k) in lx.UNITS))
+        offset = tuple(0.0 if c is None else float(c) for c in match.point)
+        return RelativeSpec("move", offset=(offset[0], offset[1], offset[2]))
     to_origin = match is not None and match.note is not None and any(
         scan.has(f"to the {place}") for place in ("origin", "centre", "center", "middle"))
     if match is not None and (match.note is None or to_origin) and action != "hold":
@@ -84,7 +92,7 @@ def _altitude_target(scan: Scan) -> Quantity | None:
         leads = seen & _TARGET_LEADS
         if leads and (scan.word(j) not in lx.DIRECTIONS or scan.word(j) in _VERTICAL):
             return q
-        if seen & {"height", "altitude", "elevation"} and "by" not in seen:
+        if seen & {"height", "altitude", "elevation", "alt", "z"} and "by" not in seen:
             return q
         if any(scan.matches(q.end, phrase) for phrase in _TARGET_WORDS):
             return q

@@ -32,7 +32,8 @@ _SHAPE_PHRASES = sorted(lx.SHAPE_WORDS, key=lambda p: -len(p.split()))
 _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "hover",
                 "hovering", "threedim", "on", "spread", "distribute", "lay", "space", "go",
                 "outline", "perimeter", "keep", "spell", "write", "draw", "display", "show",
-                "gather", "round", "assemble", "regroup", "edge", "plane"}
+                "gather", "round", "assemble", "regroup", "edge", "plane", "generate",
+                "produce", "floating", "sitting", "apex", "tip"}
 """Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
 _NEW_MARKERS = {"a", "an", "into", "in", "as", "of", *lx.FORM_VERBS}
 
@@ -165,7 +166,8 @@ def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
     for mention in mentions:
         words.use_span(mention.index, mention.index + len(mention.word.split()))
     words.use(*(i for i, t in enumerate(words.tokens) if t.text in _SHAPE_VERBS))
-    for phrase in ("out of", "made of", "made up of", "consisting of"):
+    for phrase in ("out of", "made of", "made up of", "consisting of", "lay out", "apex up",
+                   "tip up", "point up", "start as", "start in", "begin as"):
         words.use_phrase(phrase)
     spec, draft = parse_shape(words, chosen.shape, chosen.word)
     others = sorted({m.word for m in ranked if m.shape != chosen.shape})

@@ -13,7 +13,7 @@ DEFAULT_TAKEOFF_M = 1.0
 
 def _landing(scan: Scan, notes: list[str]) -> RelativeSpec:
     for phrase in ("straight down", "down", "ground", "on the ground", "where you are",
-                   "in place", "right here", "here"):
+                   "in place", "right here", "here", "vertically"):
         scan.use_phrase(phrase)
     return RelativeSpec("land")
 
@@ -21,8 +21,8 @@ def _landing(scan: Scan, notes: list[str]) -> RelativeSpec:
 def _takeoff(scan: Scan, notes: list[str]) -> RelativeSpec:
     use_action_words(scan, "hold")  # "take off and hover at 1.5 m"
     target = next((q for q in scan.quantities if q.dim in (None, "length")), None)
-    for phrase in ("up", "straight up", "height", "altitude", "to", "of", "high",
-                   "above the ground", "off the ground"):
+    for phrase in ("up", "straight up", "height", "altitude", "to", "of", "high", "alt", "z",
+                   "=", "vertically", "above the ground", "off the ground"):
         scan.use_phrase(phrase)
     if target is None:
         notes.append(f"no height given: taking off to {DEFAULT_TAKEOFF_M:g} m")
@@ -51,6 +51,7 @@ def _mirroring(scan: Scan, notes: list[str]) -> RelativeSpec:
     axis = "x" if any(front) else "y"
     point = [scan.use_phrase(p) for p in ("point opposite", "far side", "through the middle",
                                           "through the centre", "through the center",
+                                          "to the opposite side", "to the other side",
                                           "opposite side", "other side")]
     for phrase in ("of the centre", "of the center", "ends up", "end up", "centre", "center"):
         scan.use_phrase(phrase)

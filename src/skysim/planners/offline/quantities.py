@@ -31,6 +31,9 @@ _CONTRACTIONS = ((re.compile(r"\bwon'?t\b"), "will not"), (re.compile(r"\bcan'?t
                  (re.compile(r"'ll\b"), " will"), (re.compile(r"'re\b"), " are"),
                  (re.compile(r"'m\b"), " am"), (re.compile(r"'ve\b"), " have"),
                  (re.compile(r"'s\b"), " is"))
+_SIGNED_AXIS = re.compile(r"(?<![\w.])([+-])\s*([xyz])\b")
+_AXIS_WORDS = {"+x": "forward", "-x": "back", "+y": "left", "-y": "right", "+z": "up",
+               "-z": "down"}
 _NOT_NUMBERS = {"nan", "inf", "infinity", "infinite", "infinitely"}
 _TOKEN = re.compile(r"-?(?:\d+(?:\.\d+)?|\.\d+)(?:e\d{1,3}(?![a-z]))?|[a-z]+|[^\s\w]")
 MAX_NUMBER = 1e6
@@ -133,7 +136,9 @@ def normalise(text: str) -> str:
     if len(text) > MAX_COMMAND_CHARS:
         raise CommandNotUnderstood(
             f"command too long ({len(text)} characters; the limit is {MAX_COMMAND_CHARS})")
-    out = text.lower().translate(_CHAR_MAP).replace("per cent", "percent")
+    out = _SIGNED_AXIS.sub(lambda m: f" {_AXIS_WORDS[m.group(1) + m.group(2)]} ", text.lower())
+    out = out.replace("@", " at ").replace("l/r", " left and right ")
+    out = out.translate(_CHAR_MAP).replace("per cent", "percent")
     for pattern, replacement in _CONTRACTIONS:
         out = pattern.sub(replacement, out)
     out = _COMMA_DECIMAL.sub(r"\1.\2", out)

@@ -31,15 +31,16 @@ _RANGE_WORDS = {"rising", "climbing", "going", "ranging", "running", "spanning",
 
 
 def find_range(scan: Scan) -> RangeMatch | None:
-    """The first "from A to B" / "between A and B" of two lengths (or bare numbers)."""
+    """The first "from A to B" / "between A and B" of two lengths (or bare numbers);
+    "from z = 1 m to z = 4 m" too."""
     for lead, joins in _RANGE_LEADS.items():
         for i in scan.find(lead):
-            low = coordinate(scan.quantity_at(i + 1))
+            low = coordinate(scan.quantity_at(_skip_z(scan, i + 1)))
             if low is None:
                 continue
             for join in joins:
                 size = len(join.split())
-                high = coordinate(scan.quantity_at(low.end + size))
+                high = coordinate(scan.quantity_at(_skip_z(scan, low.end + size)))
                 if scan.matches(low.end, join) and high is not None:
                     unit_given = low.dim == "length" or high.dim == "length"
                     if unit_given and low.value != high.value:
@@ -70,6 +71,13 @@ def _ends(scan: Scan) -> RangeMatch | None:
         return None
     (low, low_words), (high, high_words) = found["low"], found["high"]
     return RangeMatch(low.value, high.value, frozenset(low_words | high_words))
+
+
+def _skip_z(scan: Scan, j: int) -> int:
+    """Past "z =" or "z:" at token ``j``."""
+    if scan.word(j) == "z" and scan.word(j + 1) in ("=", ":"):
+        return j + 2
+    return j
 
 
 def _range(scan: Scan, i: int, low: Quantity, high: Quantity) -> RangeMatch:

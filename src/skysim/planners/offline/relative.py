@@ -40,8 +40,12 @@ def find_action(scan: Scan) -> str | None:
     action = next((a for a in ACTION_PRIORITY if a in found), None)
     if action == "swap" and {"left", "right"} <= scan.words():
         return "mirror"  # "swap sides, left to right"
-    if action is None and scan.quantities and scan.words() & set(MEASURES):
+    if action is None and scan.quantities and scan.words() & set(MEASURES) and not (
+            scan.words() & set(lx.COUNT_NOUNS)):
         return "scale"  # "radius 3.5" said of the formation flying now
+    if action is None and scan.words() & {"alt", "altitude", "height", "elevation"} and any(
+            q.dim == "length" for q in scan.quantities):
+        return "move"  # "alt 6 ft": a new altitude
     if action is None and any(scan.quantities) and any(
             scan.word(i - 1) not in _FACING_WORDS for i, _ in directions(scan)):
         return "move"  # "left 2 m", "up 1 m"

@@ -15,7 +15,8 @@ MEASURES = {"length": "width", "distance": "spacing", "radius": "radius", "radii
             "diameter": "diameter", "wider": "width",
             "narrower": "width", "width": "width", "wide": "width", "across": "width",
             "spacing": "spacing", "apart": "spacing", "gap": "spacing", "gaps": "spacing",
-            "distance between": "spacing", "separation": "spacing",
+            "distance between": "spacing", "separation": "spacing", "between drones": "spacing",
+            "between them": "spacing", "between each": "spacing",
             "tighter": "spacing", "looser": "spacing"}
 """Words naming a size of the current formation, and the measure each names."""
 
@@ -31,10 +32,9 @@ def scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
         return _resize_to(scan, length, grow, shrink)
     for word in MEASURES:  # "halve the radius": every size scales alike
         scan.use_phrase(word)
-    if "scale" in scan.words() or "tighten" in scan.words():  # "scale ... down by half"
-        shrink = shrink or scan.use_phrase("down") or scan.words() >= {"tighten", "up"}
-        grow = grow or (scan.use_phrase("up") and "tighten" not in scan.words())
-        scan.use_phrase("up")
+    shrink = shrink or scan.use_phrase("down") or scan.words() >= {"tighten", "up"}
+    grow = grow or (scan.use_phrase("up") and "tighten" not in scan.words())
+    scan.use_phrase("up")
     for phrase in ("a bit", "a little", "slightly", "a touch"):
         if scan.use_phrase(phrase) and (grow or shrink):
             notes.append(f"read '{phrase}' as {'growing' if grow else 'shrinking'} by 25 %")
@@ -104,6 +104,8 @@ def _resize_to(scan: Scan, q: Quantity, grow: bool, shrink: bool) -> RelativeSpe
                                    "radius to 3 m', 'make it 1 m wider')")
     scan.use_quantity(q)
     scan.use_phrase("to")
+    for phrase in ("a bit", "a little", "slightly", "a touch"):
+        scan.use_phrase(phrase)
     lead = {scan.word(j) for j in range(max(q.start - 5, 0), q.start)}
     scan.use(*(j for j in range(max(q.start - 5, 0), q.start) if scan.word(j) == "up"))
     comparative = scan.word(q.end) in _COMPARATIVES  # "1 m wider"

@@ -125,9 +125,16 @@ def _axis_values(scan: Scan) -> PointMatch | None:
     point: list[float | None] = [None, None, None]
     used = set()
     tokens: set[int] = set()
+    said: dict[int, set[float]] = {}
     for i, tok in enumerate(scan.tokens):
-        if tok.text not in _AXIS_INDEX:
-            continue
+        if tok.text in _AXIS_INDEX:
+            j = i + 1 if scan.word(i + 1) not in ("=", ":") else i + 2
+            q = coordinate(scan.quantity_at(j))
+            if q is not None:
+                said.setdefault(_AXIS_INDEX[tok.text], set()).add(q.value)
+    for i, tok in enumerate(scan.tokens):
+        if tok.text not in _AXIS_INDEX or len(said.get(_AXIS_INDEX[tok.text], ())) != 1:
+            continue  # "from z = 1 m to z = 4 m" is a range (``ranges``), not a point
         j = i + 1 if scan.word(i + 1) not in ("=", ":") else i + 2
         q = coordinate(scan.quantity_at(j))
         if q is not None:
@@ -148,6 +155,8 @@ def _lead_list(scan: Scan) -> PointMatch | None:
             start = i + len(lead.split())
             start += 1 if scan.word(start) in _ARTICLES else 0
             found, end = _number_list(scan, start)
+            if lead == "at" and any(q.dim == "length" for q in found):
+                continue  # "at 2 m, 3 m out": heights and sizes, not x, y
             if len(found) >= 2:
                 return PointMatch(_point_of(found), frozenset(q.start for q in found),
                                   tokens=frozenset(range(_lead_start(scan, i), end)))

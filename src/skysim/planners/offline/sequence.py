@@ -27,16 +27,17 @@ _ORDER_VERBS = (
 )
 _VERBS = "|".join(sorted({re.escape(v).replace(r"\ ", r"\s+") for v in _ORDER_VERBS},
                          key=len, reverse=True))
-_SEPARATOR = re.compile(
+_STRONG = re.compile(
     r"\s*(?:[,;]\s*)?(?:\band\s+)?\b(?:then|afterwards|after\s+that|followed\s+by|"
-    r"next|finally|and\s+finally|lastly)\b\s*,?\s*"
-    rf"|\s*;\s*|\.\s+(?=[a-z])|\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
-    re.IGNORECASE)
+    r"next|finally|and\s+finally|lastly)\b\s*,?\s*|\s*;\s*", re.IGNORECASE)
+"""Separators that always start a step: "then", "after that", ";"."""
+_SENTENCE = re.compile(r"(?<=[.!])\s+(?=[a-z])", re.IGNORECASE)
+_WEAK = re.compile(rf"\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
+                   re.IGNORECASE)
+"""Separators that start a step only when both sides are orders: "..., and land"."""
 _LEADING = re.compile(r"^\s*(?:first(?:ly)?|to\s+start|start\s+by)\b[\s,]*", re.IGNORECASE)
-
-
 _KNOWN = re.compile(rf"\b(?:{_VERBS}|{'|'.join(sorted(lx.SHAPE_WORDS, key=len, reverse=True))}|"
-                    rf"{'|'.join(lx.DIRECTIONS)})\b", re.IGNORECASE)
+                    rf"{'|'.join(lx.DIRECTIONS)}|{'|'.join(lx.ACTION_VERBS)})\b", re.IGNORECASE)
 
 
 def _orders(piece: str) -> bool:
@@ -46,13 +47,40 @@ def _orders(piece: str) -> bool:
 
 def split_steps(text: str) -> list[str]:
     """The steps of ``text`` in order (one element for a single command)."""
-    pieces = [_LEADING.sub("", p).strip(" ,.") for p in _SEPARATOR.split(text)]
+    steps = []
+    for part in _STRONG.split(_join_sentences(text)):
+        part = _LEADING.sub("", part).strip(" ,.")
+        if part:
+            steps += _split_weak(part)
+    if len(steps) > MAX_STEPS:
+        raise CommandNotUnderstood(f"{len(steps)} steps in one command; the limit is "
+                                   f"{MAX_STEPS} (use a scenario file for longer sequences)")
+    return steps or [text]
+
+
+def _join_sentences(text: str) -> str:
+    """Sentences joined with "; " when each is an order, else with ", " to the one before:
+    "Make a circle. The radius is 1.5 m." is one step."""
+    out = ""
+    for sentence in _SENTENCE.split(text):
+        sentence = sentence.strip().rstrip(".!")
+        if out and sentence:
+            out += "; " if _orders(sentence) else ", "
+        out += sentence
+    return out
+
+
+def _split_weak(part: str) -> list[str]:
+    """``part`` cut at "and <verb>" / ", <verb>" where the piece before is an order too;
+    "okay guys, line up" and "at 2 m, form a circle" stay whole."""
     steps: list[str] = []
     carry = ""
-    for piece in (p for p in pieces if p):
+    for piece in (p.strip(" ,.") for p in _WEAK.split(part)):
+        if not piece:
+            continue
         words = re.findall(r"[a-z']+", piece.lower())
         if all(w in FILLER_WORDS for w in words) or not _orders(piece):
-            carry += piece + ", "  # "okay guys, line up", "at 2 m, form a circle"
+            carry += piece + ", "
             continue
         steps.append(carry + piece)
         carry = ""
@@ -60,7 +88,4 @@ def split_steps(text: str) -> list[str]:
         steps[-1] += ", " + carry.rstrip(", ")
     elif carry:
         steps.append(carry.rstrip(", "))
-    if len(steps) > MAX_STEPS:
-        raise CommandNotUnderstood(f"{len(steps)} steps in one command; the limit is "
-                                   f"{MAX_STEPS} (use a scenario file for longer sequences)")
-    return steps or [text]
+    return steps
