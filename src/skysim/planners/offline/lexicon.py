@@ -130,6 +130,7 @@ PREFIX_ROLES: dict[str, str] = {
     "flight level": "altitude", "distance between": "spacing", "opening angle": "angle",
     "radius": "radius", "radii": "radius", "r": "radius", "h": "altitude", "alt": "altitude",
     "ring radius": "radius", "rad": "radius", "circumradius": "radius",
+    "centre": "altitude", "center": "altitude",
     "inter drone spacing": "spacing", "drone spacing": "spacing",
     "diameter": "diameter", "width": "extent", "size": "extent", "span": "extent",
     "side": "side", "sides": "side", "edge": "side", "edges": "side",
@@ -167,6 +168,7 @@ POSTFIX_ROLES: dict[str, str] = {
 COUNT_NOUNS: dict[str, str] = {
     "points": "points", "point": "points", "pointed": "points", "arms": "points",
     "sides": "sides", "sided": "sides", "gon": "sides", "corners": "sides",
+    "vertices": "sides",
     "turns": "turns", "turn": "turns", "loops": "turns", "revolutions": "turns",
     "tiers": "tiers", "tier": "tiers", "levels": "tiers", "layers": "tiers",
     "rows": "rows", "row": "rows", "columns": "cols", "column": "cols", "cols": "cols",

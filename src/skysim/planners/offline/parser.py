@@ -141,7 +141,10 @@ def _not_a_shape(words: Scan, i: int, phrase: str) -> bool:
 
 
 def _is_reference(words: Scan, i: int) -> bool:
-    """"the circle", "this grid": the formation flying now, not a new one."""
+    """"the circle", "this grid": the formation flying now, not a new one ("the letter H"
+    is always new)."""
+    if lx.SHAPE_WORDS.get(words.word(i)) == "letter":
+        return False
     for j in range(i - 1, max(i - 5, -1), -1):
         word = words.word(j)
         if word in _NEW_MARKERS:

@@ -190,8 +190,10 @@ def _read_number(words: list[str], i: int) -> tuple[float, int] | None:
         whole, j = _read_words(words, i + 2)  # "half a dozen"
         return lx.FRACTIONS[w] * whole, j
     if w in lx.FRACTIONS:
-        # "half a metre": the article belongs to the unit
+        # "half a metre", "a third of a metre": the article belongs to the unit
         skip = 2 if nxt in ("a", "an") and _at(words, i + 2) in lx.UNITS else 1
+        if nxt == "of" and _at(words, i + 2) in ("a", "an") and _at(words, i + 3) in lx.UNITS:
+            skip = 3
         return lx.FRACTIONS[w], i + skip
     if _is_digits(w):
         value, j = float(w), i + 1

@@ -44,7 +44,8 @@ def find_action(scan: Scan) -> str | None:
             scan.words() & set(lx.COUNT_NOUNS)):
         return "scale"  # "radius 3.5" said of the formation flying now
     if action is None and scan.words() & {"alt", "altitude", "height", "elevation"} and any(
-            q.dim == "length" for q in scan.quantities):
+            q.dim == "length" for q in scan.quantities) and not scan.words() & set(
+            lx.SHAPE_WORDS):
         return "move"  # "alt 6 ft": a new altitude
     if action is None and any(scan.quantities) and any(
             scan.word(i - 1) not in _FACING_WORDS for i, _ in directions(scan)):

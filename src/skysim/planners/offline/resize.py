@@ -32,9 +32,9 @@ def scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
         return _resize_to(scan, length, grow, shrink)
     for word in MEASURES:  # "halve the radius": every size scales alike
         scan.use_phrase(word)
-    shrink = shrink or scan.use_phrase("down") or scan.words() >= {"tighten", "up"}
-    grow = grow or (scan.use_phrase("up") and "tighten" not in scan.words())
-    scan.use_phrase("up")
+    down, up = scan.use_phrase("down"), scan.use_phrase("up")  # "scale down", "tighten up"
+    shrink = shrink or down or (up and "tighten" in scan.words())
+    grow = grow or (up and "tighten" not in scan.words())
     for phrase in ("a bit", "a little", "slightly", "a touch"):
         if scan.use_phrase(phrase) and (grow or shrink):
             notes.append(f"read '{phrase}' as {'growing' if grow else 'shrinking'} by 25 %")

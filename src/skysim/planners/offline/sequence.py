@@ -35,6 +35,8 @@ _SENTENCE = re.compile(r"(?<=[.!])\s+(?=[a-z])", re.IGNORECASE)
 _WEAK = re.compile(rf"\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
                    re.IGNORECASE)
 """Separators that start a step only when both sides are orders: "..., and land"."""
+_POLITE = re.compile(r"^\W*(?:(?:hi|hey|hello|ok|okay|so|guys)\W+)*(?:can|could|would|will)\s+"
+                     r"(?:you|we|everyone|everybody|all)\b", re.IGNORECASE)
 _LEADING = re.compile(r"^\s*(?:first(?:ly)?|to\s+start|start\s+by)\b[\s,]*", re.IGNORECASE)
 _KNOWN = re.compile(rf"\b(?:{_VERBS}|{'|'.join(sorted(lx.SHAPE_WORDS, key=len, reverse=True))}|"
                     rf"{'|'.join(lx.DIRECTIONS)}|{'|'.join(lx.ACTION_VERBS)})\b", re.IGNORECASE)
@@ -52,6 +54,8 @@ def split_steps(text: str) -> list[str]:
         part = _LEADING.sub("", part).strip(" ,.")
         if part:
             steps += _split_weak(part)
+    if len(steps) > 1 and _POLITE.match(text):  # "could you ..., and then ..., please?"
+        steps = [step.rstrip(" ?") for step in steps]
     if len(steps) > MAX_STEPS:
         raise CommandNotUnderstood(f"{len(steps)} steps in one command; the limit is "
                                    f"{MAX_STEPS} (use a scenario file for longer sequences)")
