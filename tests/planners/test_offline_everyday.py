@@ -195,3 +195,23 @@ def test_the_offline_planner_passes_the_packaged_language_benchmark():
     for row in report["results"]:
         if row["category"] in ("negation", "condition", "question", "refusal"):
             assert row["passed"] == row["total"], row
+
+
+@pytest.mark.parametrize("text,n", [
+    ("3x4 grid standing up like a wall facing forward, bottom row at 1 m, 1 m spacing", 12),
+    ("a cube of 8 drones with 2 m edges, its bottom face at 1 m", 8),
+    ("a vertical circle of radius 2 m with the lowest drone at 1 m", 10)])
+def test_the_bottom_of_a_formation_at_a_height(text, n):
+    assert np.isclose(plan(text, n=n).goals[:, 2].min(), 1.0)
+
+
+@pytest.mark.parametrize("text,offset", [("translate the swarm by (1, -1, 0.5) m", (1, -1, 0.5)),
+                                         ("translate +x by 150 cm", (1.5, 0, 0))])
+def test_offsets_written_as_vectors(text, offset):
+    assert np.allclose(plan(text, RING).goals - RING, offset)
+
+
+def test_a_range_written_with_z_is_a_range_not_a_point():
+    goals = plan("vertical column of 4 drones from z = 1 m to z = 4 m at x = 0, y = 0",
+                 n=4).goals
+    assert np.allclose(sorted(goals[:, 2]), [1, 2, 3, 4]) and np.allclose(goals[:, :2], 0)

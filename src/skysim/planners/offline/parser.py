@@ -35,6 +35,8 @@ _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "h
                 "gather", "round", "assemble", "regroup", "edge", "plane", "generate",
                 "produce", "floating", "sitting", "apex", "tip"}
 """Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
+_ROW_OF = {"bottom", "top", "lowest", "highest", "first", "last", "front", "back", "each",
+           "every", "middle"}
 _NEW_MARKERS = {"a", "an", "into", "in", "as", "of", *lx.FORM_VERBS}
 
 
@@ -46,6 +48,8 @@ class ParseResult:
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
     drones: int | None = None
+    bottom: float | None = None
+    """Height of the formation's lowest drone, m, when the command said it."""
 
     def spec_dict(self) -> dict[str, object]:
         """The spec's JSON form, with ``kind`` ("shape" or "relative")."""
@@ -134,6 +138,8 @@ def _not_a_shape(words: Scan, i: int, phrase: str) -> bool:
     """"5 row(s)" is a count, "cubic lattice" a cube."""
     if phrase in ("row", "column") and i > 0 and words.tokens[i - 1].value is not None:
         return True
+    if phrase in ("row", "column", "line") and words.word(i - 1) in _ROW_OF:
+        return True  # "the bottom row at 1 m" is part of a grid
     if phrase == "number":  # "the number 2" is a digit; "the number of drones" is not
         nxt = words.tokens[i + 1] if i + 1 < len(words.tokens) else None
         return nxt is None or nxt.value is None
@@ -177,7 +183,11 @@ def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
     if others:
         draft.notes.insert(0, f"read the shape as a {chosen.shape} "
                               f"('{', '.join(others)}' taken as describing it)")
-    return ParseResult(spec, tuple(draft.notes), tuple(draft.warnings), draft.drones)
+    if draft.bottom is not None and (spec.altitude is not None or spec.center[2] is not None):
+        raise CommandNotUnderstood("both a height for the whole formation and one for its "
+                                   "bottom: give one")
+    return ParseResult(spec, tuple(draft.notes), tuple(draft.warnings), draft.drones,
+                       draft.bottom)
 
 
 def _check_one_shape(words: Scan, mentions: list[ShapeMention], chosen: ShapeMention) -> None:

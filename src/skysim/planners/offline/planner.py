@@ -70,6 +70,9 @@ class OfflinePlanner:
         result = _parse(command, state)
         if isinstance(result.spec, FormationSpec):
             goals, notes, warnings = _shape_goals(result.spec, result.drones, state, ctx)
+            if result.bottom is not None:  # "bottom row at 1 m": lift the lowest drone there
+                goals = goals + [0.0, 0.0, result.bottom - float(goals[:, 2].min())]
+                notes.append(f"placed the lowest drone at {result.bottom:g} m")
             spec = {"kind": "shape", **result.spec.to_dict()}
             ordered = False
         else:

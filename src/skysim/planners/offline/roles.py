@@ -257,7 +257,12 @@ def _prefix(scan: Scan, q: Quantity, inside: set[int]
             return lx.PREFIX_ROLES[pair], _at_before(scan, j - 2), (j - 1, j)
         if word in lx.PREFIX_ROLES:
             return lx.PREFIX_ROLES[word], _at_before(scan, j - 1), (j,)
-        if word == "at":  # "middle at 3 m" labels the altitude of the centre
+        if word == "at":  # "middle at 3 m": the centre's altitude; "bottom row at 1 m"
+            pair = f"{scan.word(j - 2)} {scan.word(j - 1)}"
+            if lx.PREFIX_ROLES.get(pair) == "bottom":
+                return "bottom", True, (j - 2, j - 1)
+            if lx.PREFIX_ROLES.get(scan.word(j - 1)) == "bottom":
+                return "bottom", True, (j - 1,)
             lead = scan.word(j - 1) in ("middle", "centre", "center")
             return ("altitude" if lead else None), True, ((j - 1,) if lead else ())
         if word not in lx.FILLERS:

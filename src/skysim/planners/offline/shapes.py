@@ -30,6 +30,8 @@ class ShapeDraft:
     center: tuple[float | None, float | None, float | None] = (None, None, None)
     altitude: float | None = None
     drones: int | None = None
+    bottom: float | None = None
+    """Height of the lowest drone, m ("bottom row at 1 m"); the planner lifts the shape."""
     vertical: bool = False
     """A line that stands up (its heights were given as a range)."""
     notes: list[str] = field(default_factory=list)
@@ -177,7 +179,9 @@ def _apply(draft: ShapeDraft, bound: Bound) -> bool:
         raise CommandNotUnderstood(f"understood a {draft.shape} for part of the swarm ("
                                    f"{_said(q)} of the drones): every command is for the whole "
                                    "swarm")
-    if role == "drones":
+    if role == "bottom":
+        draft.bottom = _length(q, "height of the bottom", allow_zero=False)
+    elif role == "drones":
         draft.drones = _whole(q, "number of drones")
     elif role == "altitude":
         if draft.altitude is not None and abs(draft.altitude - q.value) > 1e-9:
