@@ -45,6 +45,12 @@ def find_range(scan: Scan) -> RangeMatch | None:
                     unit_given = low.dim == "length" or high.dim == "length"
                     if unit_given and low.value != high.value:
                         return _range(scan, i, low, high)
+    for low in scan.quantities:  # "helix 1 m to 4.5 m"
+        for join in ("to", "up to"):
+            high = coordinate(scan.quantity_at(low.end + len(join.split())))
+            if low.dim == "length" and scan.matches(low.end, join) and high is not None and \
+                    high.dim == "length" and low.value < high.value:
+                return _range(scan, low.start, low, high)
     return _ends(scan)
 
 

@@ -25,8 +25,10 @@ _ORDER_VERBS = (
     "back up", "lift off", "touch down", "rise", "increase", "decrease", "set", "switch",
     "change", "trade", "exchange", "get into", "assemble", "regroup", "shift",
 )
-_VERBS = "|".join(sorted({re.escape(v).replace(r"\ ", r"\s+") for v in _ORDER_VERBS},
+_VERBS = "|".join(sorted({re.escape(v).replace(r"\ ", r"\s+")
+                          for v in (*_ORDER_VERBS, *lx.ACTION_VERBS) if v != "keep"},
                          key=len, reverse=True))
+"""Verbs that start a new step after "and" or a comma ("keep 2 m between" qualifies one)."""
 _STRONG = re.compile(
     r"\s*(?:[,;]\s*)?(?:\band\s+)?\b(?:then|afterwards|after\s+that|followed\s+by|"
     r"next|finally|and\s+finally|lastly)\b\s*,?\s*|\s*;\s*", re.IGNORECASE)
