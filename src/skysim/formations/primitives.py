@@ -36,7 +36,14 @@ def positive(name: str, value: object, unit: str = " m") -> float:
         raise ValueError(f"{name} must be a number, got {value!r}") from None
     if isinstance(value, bool) or not math.isfinite(number) or number <= 0.0:
         raise ValueError(f"{name} must be positive, got {value!r}{unit}")
+    if unit == " m" and number > MAX_SIZE_M:
+        raise ValueError(f"{name} of {number:g} m is larger than any geofence (the limit is "
+                         f"{MAX_SIZE_M:g} m)")
     return number
+
+
+MAX_SIZE_M = 1e4
+"""Larger sizes are refused outright (an LLM's 1e300 would overflow to inf and NaN)."""
 
 
 def regular(sides: int, radius: float, phase: float) -> np.ndarray:
