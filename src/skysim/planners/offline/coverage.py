@@ -31,7 +31,7 @@ FILLER_WORDS = frozenset({
     "neighbours", "neighbors", "neighbour", "neighbor", "one", "another", "whoever",
     "give", "thing", "things", "lot", "immediately", "capital", "air", "whose", "much",
     "gently", "carefully", "smoothly", "safely", "neighbouring", "neighboring", "adjacent",
-    "consecutive", "successive", "inter", "about", "around",
+    "consecutive", "successive", "inter", "our", "class", "watch", "about", "around",
     "roughly", "approximately",
     "approx", "exactly", "precisely", "nicely", "neatly", "also", "too", "again", "same",
     "formation", "formations", "shape", "pattern", "configuration", "arrangement", "layout",

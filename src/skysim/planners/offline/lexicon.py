@@ -20,7 +20,8 @@ TENS = {
     "eighty": 80, "ninety": 90,
 }
 SCALES = {"dozen": 12, "hundred": 100, "thousand": 1000}
-FRACTIONS = {"half": 0.5, "quarter": 0.25, "third": 1 / 3}
+FRACTIONS = {"half": 0.5, "quarter": 0.25, "third": 1 / 3, "thirds": 1 / 3,
+             "quarters": 0.25}
 CONSTANTS = {"pi": math.pi}
 
 # ---------------------------------------------------------------- units
@@ -65,7 +66,8 @@ SHAPE_WORDS: dict[str, str] = {
     "enneagon": "polygon", "decagon": "polygon", "hendecagon": "polygon",
     "dodecagon": "polygon",
     "v": "v", "v formation": "v", "v shape": "v", "wedge": "v", "chevron": "v",
-    "line": "line", "line up": "line", "straight line": "line", "row": "line",
+    "line": "line", "line up": "line", "straight line": "line", "line abreast": "line",
+    "line astern": "line", "row": "line",
     "single file": "line",
     "linear": "line",
     "triangle": "triangle", "triangular": "triangle",
@@ -136,6 +138,7 @@ PREFIX_ROLES: dict[str, str] = {
     "centre": "altitude", "center": "altitude", "center alt": "altitude",
     "centre alt": "altitude", "center height": "altitude", "centre height": "altitude",
     "inter drone spacing": "spacing", "drone spacing": "spacing",
+    "inter agent distance": "spacing", "agent distance": "spacing",
     "diameter": "diameter", "width": "extent", "size": "extent", "span": "extent",
     "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "spacing": "spacing", "spaced": "spacing", "gap": "spacing", "gaps": "spacing",
@@ -158,6 +161,7 @@ POSTFIX_ROLES: dict[str, str] = {
     "width": "extent", "side": "side", "sides": "side", "edge": "side", "edges": "side",
     "apart": "spacing", "spacing": "spacing", "gap": "spacing", "between": "spacing",
     "gaps": "spacing", "pitch": "spacing", "per side": "side", "a side": "side",
+    "intervals": "spacing", "interval": "spacing",
     "between rows and columns": "spacing", "between rows": "spacing",
     "between columns": "spacing", "from each neighbour": "spacing", "from each neighbor": "spacing",
     "from each other": "spacing", "from one another": "spacing",

@@ -21,10 +21,11 @@ _DIR_FILLERS = {"by", "of", "the", "to", "a", "an", "about", "roughly", "exactly
                 "it", "fleet", "whole", "entire", "shape", "towards", "toward"}
 
 
-_TARGET_LEADS = {"to", "at"}
+_TARGET_LEADS = {"to", "at", "maintain"}
 
 
 _TARGET_SKIP = {"a", "an", "the", "of", "height", "altitude", "elevation", "level", "new", "alt",
+                "maintain", "and",
                 "z", "=",
                 "flight", "hover", "hovering"}
 
@@ -34,6 +35,7 @@ _TARGET_WORDS = ("above the ground", "off the ground", "above ground", "altitude
 
 
 _TARGET_MARKS = {"height", "altitude", "elevation", "alt", "z", "=", "level", "new", "flight",
+                 "maintain",
                  "hover",
                  "hovering", "up", "down", "upward", "upwards", "downward", "downwards",
                  "higher", "lower", "to", "at"}

@@ -33,7 +33,8 @@ _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "h
                 "hovering", "threedim", "on", "spread", "distribute", "lay", "space", "go",
                 "outline", "perimeter", "keep", "spell", "write", "draw", "display", "show",
                 "gather", "round", "assemble", "regroup", "edge", "plane", "generate",
-                "produce", "floating", "sitting", "apex", "tip"}
+                "produce", "floating", "sitting", "apex", "tip", "reshape", "hanging", "lying",
+                "starting", "change", "turn", "transform", "straighten", "stack"}
 """Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
 _ROW_OF = {"bottom", "top", "lowest", "highest", "first", "last", "front", "back", "each",
            "every", "middle"}
@@ -106,6 +107,9 @@ def _interpret(words: Scan) -> ParseResult:
     new = [m for m in mentions if not m.reference]
     action = find_action(words)
     if new or (mentions and action is None):
+        for mention in mentions:  # "turn the circle into a grid": the circle is the old one
+            if mention.reference and new and _names_current(words, mention.index):
+                words.use_span(mention.index, mention.index + len(mention.word.split()))
         return _shape_result(words, new or mentions)
     if action is not None:
         for mention in mentions:  # "rotate the circle": the formation flying now
@@ -176,6 +180,8 @@ def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
         words.use_span(mention.index, mention.index + len(mention.word.split()))
     words.use(*(i for i, t in enumerate(words.tokens) if t.text in _SHAPE_VERBS))
     for phrase in ("out of", "made of", "made up of", "consisting of", "lay out", "apex up",
+                   "spread out into", "fan out into", "open up into", "open out into",
+                   "in the sky", "in the air", "into a", "into an",
                    "tip up", "point up", "start as", "start in", "begin as"):
         words.use_phrase(phrase)
     spec, draft = parse_shape(words, chosen.shape, chosen.word)

@@ -180,7 +180,7 @@ def _read_number(words: list[str], i: int) -> tuple[float, int] | None:
     """The number starting at ``words[i]`` and the index after it, or None."""
     w = words[i]
     nxt = words[i + 1] if i + 1 < len(words) else ""
-    if w in ("a", "an") and nxt in lx.ARTICLE_UNITS:
+    if w in ("a", "an", "another") and nxt in lx.ARTICLE_UNITS:
         return 1.0, i + 1
     if w in ("a", "an") and nxt in lx.SCALES:
         return _read_tail(words, *_read_words(words, i + 1))
@@ -237,7 +237,7 @@ def _read_tail(words: list[str], value: float, j: int) -> tuple[float, int]:
             digits += str(lx.SMALL_NUMBERS[words[j + 1]])
             j += 1
         return value + float("0." + digits), j + 1
-    if _at(words, j) in ("quarter", "quarters", "half", "halves"):
+    if _at(words, j) in ("quarter", "quarters", "half", "halves", "third", "thirds"):
         j += 1  # "three quarters of a metre": the article belongs to the unit
         skip = 2 if _at(words, j) == "of" and _at(words, j + 1) in ("a", "an") else 0
         return value * lx.FRACTIONS[words[j - 1].rstrip("s").replace("halve", "half")], j + skip
