@@ -124,9 +124,30 @@ def test_height_ranges(text, low, high):
     assert np.isclose(z.min(), low) and np.isclose(z.max(), high)
 
 
-def test_a_range_on_a_flat_shape_is_refused():
-    with pytest.raises(CommandNotUnderstood, match="lies at one height"):
-        parse_command("a circle from 1 m to 3 m")
+def test_a_range_on_a_flat_shape_rises_around_it_and_a_grid_is_refused():
+    goals = plan("a circle of radius 2 m with heights from 1 m to 3 m").goals
+    assert np.isclose(goals[:, 2].min(), 1) and np.isclose(goals[:, 2].max(), 3)
+    assert np.allclose(np.hypot(goals[:, 0], goals[:, 1]), 2.0)
+    with pytest.raises(CommandNotUnderstood, match="not how a grid spans them"):
+        parse_command("a grid from 1 m to 3 m")
+
+
+@pytest.mark.parametrize("text", ["stagger the heights from 1 m to 3 m",
+                                  "spread the drones out between one and three metres high"])
+def test_heights_of_the_current_formation_spread_over_a_range(text):
+    goals = plan(text, RING).goals
+    assert np.allclose(goals[:, :2], RING[:, :2])
+    assert np.allclose(np.sort(goals[:, 2]), np.linspace(1, 3, N))
+
+
+def test_between_one_and_four_is_two_numbers_not_five():
+    goals = plan("spread the drones out between one and four metres high", RING).goals
+    assert np.isclose(goals[:, 2].max(), 4.0)
+
+
+def test_a_line_astern_runs_forward():
+    goals = plan("line astern at 2 m, one metre spacing").goals
+    assert np.ptp(goals[:, 1]) < 1e-9 and np.isclose(np.ptp(goals[:, 0]), 9.0)
 
 
 @pytest.mark.parametrize("text,value", [

@@ -159,3 +159,26 @@ def measure_formation(positions: np.ndarray, measure: str) -> float:
         distances, _ = cKDTree(points).query(points, k=2)
         return float(distances[:, 1].min())
     raise ValueError(f"unknown measure {measure!r}; valid: radius, diameter, width, spacing")
+
+
+def ramp_heights(points: Any, low: float, high: float) -> np.ndarray:
+    """``points`` (N, 3) m with heights spread evenly from ``low`` to ``high`` m, x, y kept.
+
+    The order is around the centroid (seen from above) for a round formation, and along its
+    long axis for an elongated one (a line becomes a slope): each drone keeps its place and
+    the heights rise step by step in that order.
+    """
+    points = as_points(points).copy()
+    n = len(points)
+    if n == 0:
+        return points
+    xy = points[:, :2] - points[:, :2].mean(axis=0)
+    spread = np.linalg.svd(xy, compute_uv=False) if n > 1 else np.zeros(2)
+    if n > 1 and spread[0] > 3.0 * max(spread[-1], 1e-9):
+        axis = np.linalg.svd(xy)[2][0]
+        order = np.argsort(xy @ axis, kind="stable")
+    else:
+        order = np.argsort(np.arctan2(xy[:, 1], xy[:, 0]), kind="stable")
+    heights = np.linspace(low, high, n) if n > 1 else np.array([(low + high) / 2.0])
+    points[order, 2] = heights
+    return points

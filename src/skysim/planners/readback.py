@@ -87,6 +87,8 @@ def _relative(spec: dict[str, Any]) -> str:
         "hold": lambda: "holding position",
         "land": lambda: "landing: every drone straight down to the ground",
         "takeoff": lambda: f"take-off straight up to {_number(_altitude(spec))} m",
+        "heights": lambda: f"heights spread from {_number(_altitude(spec))} m to "
+                           f"{_number(float(spec.get('target', 0)))} m, x and y kept",
         "home": lambda: "every drone back to where it started",
         "mirror": lambda: f"a mirror image {spec.get('mirror', 'left to right')}",
     }

@@ -31,7 +31,7 @@ FILLER_WORDS = frozenset({
     "neighbours", "neighbors", "neighbour", "neighbor", "one", "another", "whoever",
     "give", "thing", "things", "lot", "immediately", "capital", "air", "whose", "much",
     "gently", "carefully", "smoothly", "safely", "neighbouring", "neighboring", "adjacent",
-    "consecutive", "successive", "inter", "our", "class", "watch", "about", "around",
+    "consecutive", "successive", "inter", "our", "class", "watch", "search", "about", "around",
     "roughly", "approximately",
     "approx", "exactly", "precisely", "nicely", "neatly", "also", "too", "again", "same",
     "formation", "formations", "shape", "pattern", "configuration", "arrangement", "layout",
@@ -48,6 +48,7 @@ FILLER_WORDS = frozenset({
 FILLER_PHRASES = ("give me", "show me", "for me", "let me see", "right now", "at once",
                   "right where", "right here", "right there", "straight up", "straight down",
                   "form up", "around its edge", "around the edge", "round the edge",
+                  "at least", "out into",
                   "right away", "straight away", "in the air", "all right")
 """Phrases that say nothing about the flight, though a word of them may elsewhere."""
 

@@ -75,7 +75,15 @@ def _axis_word(scan: Scan) -> str | None:
     return None
 
 
+_FILE_WORDS = {"astern": "x", "in file": "x", "single file": "x", "one behind the other": "x",
+               "in trail": "x", "abreast": "y", "side by side": "y"}
+"""A line "astern" (one behind the other) runs forward, X; "abreast" runs left-right, Y."""
+
+
 def _line_heading(scan: Scan) -> str | None:
+    for phrase, axis in _FILE_WORDS.items():
+        if scan.use_phrase(phrase):
+            return axis
     for i, tok in enumerate(scan.tokens):
         if tok.text in _HEADING or (tok.text == "to" and scan.word(i - 1) == "front"):
             k = i + 1 if scan.word(i + 1) != "the" else i + 2

@@ -51,6 +51,8 @@ class ParseResult:
     drones: int | None = None
     bottom: float | None = None
     """Height of the formation's lowest drone, m, when the command said it."""
+    heights: tuple[float, float] | None = None
+    """(lowest, highest) m: a flat figure whose heights rise around it ("heights from ...")."""
 
     def spec_dict(self) -> dict[str, object]:
         """The spec's JSON form, with ``kind`` ("shape" or "relative")."""
@@ -192,8 +194,10 @@ def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
     if draft.bottom is not None and (spec.altitude is not None or spec.center[2] is not None):
         raise CommandNotUnderstood("both a height for the whole formation and one for its "
                                    "bottom: give one")
+    if draft.heights is not None and (spec.altitude is not None or draft.bottom is not None):
+        raise CommandNotUnderstood("both a height range and one height: give one")
     return ParseResult(spec, tuple(draft.notes), tuple(draft.warnings), draft.drones,
-                       draft.bottom)
+                       draft.bottom, draft.heights)
 
 
 def _check_one_shape(words: Scan, mentions: list[ShapeMention], chosen: ShapeMention) -> None:

@@ -25,7 +25,7 @@ from skysim.formations import (
     translate,
 )
 from skysim.formations.layout import SPACING_TOLERANCE_M, FormationSpec
-from skysim.formations.transforms import measure_formation
+from skysim.formations.transforms import measure_formation, ramp_heights
 from skysim.guard import check_goals
 from skysim.planners.base import PLANNERS, PlanContext
 from skysim.planners.offline.parser import ParseResult, parse
@@ -73,6 +73,10 @@ class OfflinePlanner:
             if result.bottom is not None:  # "bottom row at 1 m": lift the lowest drone there
                 goals = goals + [0.0, 0.0, result.bottom - float(goals[:, 2].min())]
                 notes.append(f"placed the lowest drone at {result.bottom:g} m")
+            if result.heights is not None:
+                goals = ramp_heights(goals, *result.heights)
+                notes.append("heights rise from {:g} m to {:g} m around the figure".format(
+                    *result.heights))
             spec = {"kind": "shape", **result.spec.to_dict()}
             ordered = False
         else:
@@ -164,6 +168,10 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
         point = _fill(spec.point, centroid)
         notes.append("converging on ({:.2f}, {:.2f}, {:.2f}) m".format(*point))
         return converge(positions, point)
+    if spec.action == "heights":
+        notes.append(f"heights spread from {spec.altitude:g} m to {spec.target:g} m, x and y "
+                     "kept")
+        return ramp_heights(positions, spec.altitude or 0.0, spec.target or 0.0)
     if spec.action == "land":
         return np.column_stack([positions[:, :2], np.zeros(len(positions))])
     if spec.action == "takeoff":

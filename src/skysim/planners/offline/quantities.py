@@ -219,8 +219,9 @@ def _read_words(words: list[str], i: int) -> tuple[float, int]:
             current = max(current, 1.0) * lx.SCALES[w]
             if lx.SCALES[w] >= 1000:
                 total, current = total + current, 0.0
-        elif w == "and" and (_at(words, j + 1) in lx.SMALL_NUMBERS or _at(words, j + 1) in lx.TENS):
-            pass
+        elif w == "and" and _at(words, j - 1) in lx.SCALES and (
+                _at(words, j + 1) in lx.SMALL_NUMBERS or _at(words, j + 1) in lx.TENS):
+            pass  # "one hundred and twenty"; "between one and four" is two numbers
         else:
             break
         j += 1

@@ -23,6 +23,9 @@ class RangeMatch:
     tokens: frozenset[int]
 
 
+HEIGHT_WORDS = frozenset({"stagger", "vary", "varying", "stack", "spread", "slope", "ramp",
+                          "heights", "vertically", "alts", "altitudes", "staggered"})
+"""Words that spread heights over a range ("stagger the heights from 1 m to 3 m")."""
 _RANGE_LEADS = {"from": ("to", "up to", "until"), "between": ("and",)}
 
 
@@ -48,8 +51,8 @@ def find_range(scan: Scan) -> RangeMatch | None:
     for low in scan.quantities:  # "helix 1 m to 4.5 m"
         for join in ("to", "up to"):
             high = coordinate(scan.quantity_at(low.end + len(join.split())))
-            if low.dim == "length" and scan.matches(low.end, join) and high is not None and \
-                    high.dim == "length" and low.value < high.value:
+            if low.dim in (None, "length") and scan.matches(low.end, join) and \
+                    high is not None and high.dim == "length" and low.value < high.value:
                 return _range(scan, low.start, low, high)
     return _ends(scan)
 

@@ -12,6 +12,7 @@ from skysim.planners.offline.action_words import use_action_words
 from skysim.planners.offline.motion import convergence, directions, movement, rotation
 from skysim.planners.offline.phases import PHASES
 from skysim.planners.offline.quantities import Scan
+from skysim.planners.offline.ranges import HEIGHT_WORDS, find_range
 from skysim.planners.offline.relative_spec import RelativeSpec
 from skysim.planners.offline.resize import MEASURES, scaling
 
@@ -38,6 +39,9 @@ def find_action(scan: Scan) -> str | None:
     if any(q.bare and any(scan.matches(q.end, c) for c in _SIZE_CUES) for q in scan.quantities):
         found.add("scale")
     action = next((a for a in ACTION_PRIORITY if a in found), None)
+    if action in (None, "scale", "move", "hold", "climb") and scan.words() & HEIGHT_WORDS and \
+            find_range(scan) is not None:
+        return "heights"  # "stagger the heights from 1 m to 3 m"
     if action == "swap" and {"left", "right"} <= scan.words():
         return "mirror"  # "swap sides, left to right"
     if action is None and scan.quantities and scan.words() & set(MEASURES) and not (
@@ -61,6 +65,14 @@ def find_action(scan: Scan) -> str | None:
 def parse_relative(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
     """The `RelativeSpec` for ``action``; appends assumptions to ``notes``."""
     use_action_words(scan, action)
+    if action == "heights":
+        found = find_range(scan)
+        assert found is not None
+        scan.use(*found.tokens)
+        for word in (*HEIGHT_WORDS, "out", "different", "evenly", "drones", "them", "keep",
+                     "xy", "x and y", "where they are", "your spots", "spots", "but"):
+            scan.use_phrase(word)
+        return RelativeSpec("heights", altitude=found.low, target=found.high)
     if action in PHASES:
         return PHASES[action](scan, notes)
     if action in ("move", "climb", "descend", "hold"):

@@ -24,7 +24,8 @@ class RelativeSpec:
         (each drone reflected through the centroid's plane normal to ``axis``, "x" or "y").
         A "scale" may instead name a ``measure`` of the current formation ("radius",
         "diameter", "width", "spacing") and its new value ``target`` or its ``change``, m:
-        the factor then comes from the formation as it is.
+        the factor then comes from the formation as it is. "heights": x, y kept, heights
+        spread evenly from ``altitude`` to ``target`` m (around the formation, or along it).
     """
 
     action: str

@@ -207,8 +207,13 @@ def bind(scan: Scan, used: frozenset[int]) -> list[Bound]:
     before = {q.start: _prefix(scan, q, inside) for q in pending}
     after = {q.start: _postfix(scan, q, inside) for q in pending}
     counts = {q.start: _count(scan, q) for q in pending}
+    # "at 3 m radius 2": "radius" labels the 2, which has no label after it; in "at 2 m
+    # altitude 3 m radius" the 3 m has its own, so "altitude" goes to the 2 m
+    prefixes = {before[q.start][2][-1] for q in pending
+                if before[q.start][2] and after[q.start][0] is None}
     claimed = {after[q.start][1][-1] for q in pending if counts[q.start] is None
-               and before[q.start][0] is None and after[q.start][0] is not None}
+               and before[q.start][0] is None and after[q.start][0] is not None
+               and not (before[q.start][1] and after[q.start][1][-1] in prefixes)}
     out = []
     for q in pending:
         role, after_at, label = before[q.start]
@@ -221,6 +226,8 @@ def bind(scan: Scan, used: frozenset[int]) -> list[Bound]:
             same = {after[q.start][0], role} <= {"altitude", "height"} or \
                 after[q.start][0] == role  # "spaced 1.2 m apart": both label it
             out.append(Bound(q, role, after_at, label + (after[q.start][1] if same else ())))
+        elif after_at and after[q.start][1][-1] in prefixes:
+            out.append(Bound(q, None, after_at))  # "at 3 m radius 2": the label is the 2's
         else:
             out.append(Bound(q, after[q.start][0], after_at, after[q.start][1]))
     return out

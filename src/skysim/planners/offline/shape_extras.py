@@ -21,8 +21,9 @@ def read_dimensions(scan: Scan, draft: Any) -> frozenset[int]:
     """"a rectangle of 4 m by 2 m": two sizes; elsewhere an overall size is refused."""
     for q in scan.quantities:
         nxt = scan.quantity_at(q.end + 1)
-        if q.dim != "length" or scan.word(q.end) != "by" or nxt is None:
-            continue
+        if scan.word(q.end) != "by" or nxt is None or "length" not in (q.dim, nxt.dim) or \
+                q.dim not in (None, "length") or nxt.dim not in (None, "length"):
+            continue  # "4 m by 2 m", "4 by 2 m"
         if draft.shape not in _BY_PARAMS:
             raise CommandNotUnderstood(
                 f"understood a {draft.shape} of {q.value:g} m by ... but an overall size is "

@@ -15,7 +15,7 @@ from skysim.formations.layout import FormationSpec
 from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.orientation import orientation
 from skysim.planners.offline.quantities import Quantity, Scan
-from skysim.planners.offline.ranges import find_range
+from skysim.planners.offline.ranges import HEIGHT_WORDS, find_range
 from skysim.planners.offline.roles import Bound, bind, find_grid, find_point
 from skysim.planners.offline.shape_extras import add_ring_radius, read_dimensions, read_text
 from skysim.planners.offline.shape_tables import COUNT_PARAMS, PARAM_MAP
@@ -30,6 +30,8 @@ class ShapeDraft:
     center: tuple[float | None, float | None, float | None] = (None, None, None)
     altitude: float | None = None
     drones: int | None = None
+    heights: tuple[float, float] | None = None
+    """Lowest and highest drone, m, for a flat figure whose heights rise around it."""
     bottom: float | None = None
     """Height of the lowest drone, m ("bottom row at 1 m"); the planner lifts the shape."""
     vertical: bool = False
@@ -57,6 +59,9 @@ def parse_shape(scan: Scan, shape: str, word: str) -> tuple[FormationSpec, Shape
     used |= _read_range(scan, draft)
     if shape == "letter":
         used |= read_text(scan, draft)
+    if shape in ("rectangle", "square", "triangle", "polygon", "star"):
+        for phrase in ("on the corners of", "on the corners", "corners", "vertices"):
+            scan.use_phrase(phrase)
     if shape in ("tetrahedron", "octahedron"):
         only = [scan.use_phrase(p) for p in ("vertices only", "only the vertices",
                                              "corners only", "only the corners")]
@@ -92,11 +97,8 @@ def _size_word(scan: Scan, draft: ShapeDraft) -> str | None:
         raise CommandNotUnderstood(f"asked for sizes {' and '.join(sorted(said - {None}))} "
                                    "at once")
     size = next(iter(said - {None}), None)
-    given = sorted(key for key in _SIZES if key in draft.params)
-    if size is not None and given:
-        raise CommandNotUnderstood(f"understood a {size} {draft.shape} and its "
-                                   f"{given[0].replace('_', ' ')} too: give a size or say "
-                                   f"'{size}', not both")
+    if size is not None and any(key in draft.params for key in _SIZES):
+        draft.notes.append(f"'{size}' said along with a size: the size given is flown")
     return size
 
 
@@ -132,15 +134,21 @@ def _read_range(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
         draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
         draft.set("length", span)
         draft.vertical = True
+    elif draft.shape in _RAMPED:
+        draft.heights = (found.low, found.high)  # the heights rise around the figure
+        scan.use(*(i for i, t in enumerate(scan.tokens) if t.text in HEIGHT_WORDS))
     else:
         raise CommandNotUnderstood(f"understood a {draft.shape} spanning heights from "
-                                   f"{found.low:g} m to {found.high:g} m, but a {draft.shape} "
-                                   "lies at one height; a range needs a tall shape (line, "
-                                   "helix, cylinder, tree, pyramid, sphere)")
+                                   f"{found.low:g} m to {found.high:g} m, but not how a "
+                                   f"{draft.shape} spans them")
     draft.notes.append(f"read 'from {found.low:g} m to {found.high:g} m' as the heights it "
                        "spans")
     scan.use(*found.tokens)
     return frozenset(i for i in found.tokens)
+
+
+_RAMPED = {"circle", "polygon", "triangle", "square", "star", "rings", "arc", "ellipse",
+           "rectangle", "heart"}
 
 
 def _read_grid(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
