@@ -25,6 +25,8 @@ _WORD_HYPHEN = re.compile(r"(?<=[a-z0-9])-(?=[a-z0-9])")
 _LENGTH_UNITS = "|".join(sorted((u for u in lx.UNITS if u.isalpha()), key=len, reverse=True))
 # "2,5 m" is 2.5 m (a comma decimal needs a unit after it: "1,2" alone is a list)
 _COMMA_DECIMAL = re.compile(rf"(?<![\d,.])(\d+),(\d{{1,2}})(?=\s*(?:{_LENGTH_UNITS})\b)")
+_THOUSANDS = re.compile(r"(?<![\d,.])\d{1,3}(?:,\d{3})+(?![\d,])(?=\s+[a-z])")
+""""10,000 drones": a thousands separator (a coordinate list has spaces or brackets)."""
 _CONTRACTIONS = ((re.compile(r"\bwon'?t\b"), "will not"), (re.compile(r"\bcan'?t\b"), "can not"),
                  (re.compile(r"\bain'?t\b"), "is not"), (re.compile(r"n't\b"), " not"),
                  (re.compile(r"\blet's\b"), "let us"), (re.compile(r"'d\b"), " would"),
@@ -142,6 +144,7 @@ def normalise(text: str) -> str:
     for pattern, replacement in _CONTRACTIONS:
         out = pattern.sub(replacement, out)
     out = _COMMA_DECIMAL.sub(r"\1.\2", out)
+    out = _THOUSANDS.sub(lambda m: m.group(0).replace(",", ""), out)
     out = _GRID_X.sub(r"\1 by ", out)
     out = _THREE_D.sub(" threedim ", out)
     return _WORD_HYPHEN.sub(" ", out)

@@ -122,6 +122,10 @@ def _read_range(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
     found = find_range(scan)
     if found is None:
         return frozenset()
+    before = scan.word(min(found.tokens) - 1)
+    if lx.PREFIX_ROLES.get(before, "altitude") not in ("altitude", "height"):
+        raise CommandNotUnderstood(f"understood a {draft.shape} with a {before} from "
+                                   f"{found.low:g} to {found.high:g} m: give one {before}")
     span = found.high - found.low
     if draft.shape in ("tree", "pyramid", "helix", "cylinder", "tetrahedron"):
         draft.altitude = found.low
