@@ -53,7 +53,7 @@ _POLITE = frozenset({"please", "kindly", "now", "just", "lot", "all", "guys", "d
                      "folks", "two", "both", "everyone", "then"})
 _ORDER_VERBS = frozenset({*lx.FORM_VERBS, *lx.ACTION_VERBS, "land", "take", "return",
                           "back", "spread", "mirror", "flip", "do", "give", "spell", "line",
-                          "come", "lift"})
+                          "come", "lift", "put", "bring", "stand", "draw"})
 
 
 def check_intent(scan: Scan) -> None:

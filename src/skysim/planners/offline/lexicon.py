@@ -56,7 +56,7 @@ SHAPE_WORDS: dict[str, str] = {
     "pyramid": "pyramid", "pyramidal": "pyramid",
     "helix": "helix", "helical": "helix", "spiral": "helix", "corkscrew": "helix",
     "coil": "helix",
-    "cube": "cube", "cubic": "cube", "cubical": "cube",
+    "cube": "cube", "cubic": "cube", "cubical": "cube", "box": "cube",
     "sphere": "sphere", "spherical": "sphere", "ball": "sphere", "globe": "sphere",
     "grid": "grid", "lattice": "grid", "matrix": "grid", "array": "grid",
     "checkerboard": "grid",
@@ -82,7 +82,8 @@ SHAPE_WORDS: dict[str, str] = {
     "digits": "letter", "cylinder": "cylinder", "cylindrical": "cylinder",
     "torus": "torus", "donut": "torus", "doughnut": "torus", "tetrahedron": "tetrahedron",
     "tetrahedral": "tetrahedron", "octahedron": "octahedron", "octahedral": "octahedron",
-    "column": "line", "number": "letter", "word": "letter", "spell": "letter",
+    "column": "line", "staircase": "line", "stairs": "line", "number": "letter",
+    "word": "letter", "spell": "letter",
 }
 # Adjectives that say nothing beyond the shape itself ("a regular hexagon").
 SHAPE_ADJECTIVES = {"regular", "equilateral", "perfect", "even", "evenly", "uniform",
@@ -231,7 +232,8 @@ AXIS_WORDS = {"x": "x", "y": "y", "z": "z"}
 # ---------------------------------------------------------------- relative commands
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "forward": (1, 0, 0), "forwards": (1, 0, 0), "ahead": (1, 0, 0), "front": (1, 0, 0),
-    "fwd": (1, 0, 0), "back": (-1, 0, 0), "backward": (-1, 0, 0), "backwards": (-1, 0, 0),
+    "advance": (1, 0, 0), "retreat": (-1, 0, 0), "fwd": (1, 0, 0), "back": (-1, 0, 0),
+    "backward": (-1, 0, 0), "backwards": (-1, 0, 0),
     "reverse": (-1, 0, 0),
     "behind": (-1, 0, 0), "rearward": (-1, 0, 0),
     "left": (0, 1, 0), "leftward": (0, 1, 0), "leftwards": (0, 1, 0),
@@ -258,7 +260,8 @@ ACTION_VERBS: dict[str, str] = {
     "scale": "scale", "expand": "scale", "grow": "scale", "enlarge": "scale",
     "shrink": "scale", "contract": "scale", "stretch": "scale", "scoot": "move",
     "come": "move", "hop": "move", "swing": "rotate", "push": "move", "take": "move",
-    "rot": "rotate", "send": "move",
+    "rot": "rotate", "send": "move", "sidestep": "move", "truck": "move", "hoist": "climb",
+    "space": "scale",
     "spread": "scale", "tighten": "scale",
     "resize": "scale", "double": "scale", "halve": "scale", "triple": "scale",
     "widen": "scale", "compress": "scale", "inflate": "scale", "increase": "scale",
@@ -299,6 +302,7 @@ ACTION_PHRASES: dict[str, str] = {
     "starting position": "home", "start position": "home", "to base": "home",
     "launch positions": "home", "original positions": "home",
     "swap left and right": "mirror", "mirror image": "mirror",
+    "left side to right side": "mirror",
     "back up": "move", "back off": "move", "back away": "move",
     "gather round": "converge", "gather around": "converge", "spread out": "scale",
     "twice as big": "scale", "twice as large": "scale", "twice the size": "scale",

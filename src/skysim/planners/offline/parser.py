@@ -34,7 +34,8 @@ _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "h
                 "outline", "perimeter", "keep", "spell", "write", "draw", "display", "show",
                 "gather", "round", "assemble", "regroup", "edge", "plane", "generate",
                 "produce", "floating", "sitting", "apex", "tip", "reshape", "hanging", "lying",
-                "starting", "change", "turn", "transform", "straighten", "stack"}
+                "starting", "change", "turn", "transform", "straighten", "stack", "stand",
+                "upright", "fill", "climbs", "rises", "rising", "slopes", "sloping"}
 """Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
 _ROW_OF = {"bottom", "top", "lowest", "highest", "first", "last", "front", "back", "each",
            "every", "middle"}
@@ -175,6 +176,8 @@ def _names_current(words: Scan, i: int) -> bool:
 
 
 def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
+    if len({m.shape for m in mentions}) > 1:  # "a heart on a vertical wall": the wall is a plane
+        mentions = [m for m in mentions if m.word != "wall"] or mentions
     ranked = sorted(mentions, key=lambda m: lx.SHAPE_PRIORITY.index(m.shape))
     chosen = ranked[0]
     _check_one_shape(words, mentions, chosen)
@@ -206,8 +209,8 @@ def _check_one_shape(words: Scan, mentions: list[ShapeMention], chosen: ShapeMen
     for other in mentions:
         end = other.index + len(other.word.split())
         label = f"{other.word} {words.word(end)}" in lx.PREFIX_ROLES  # "ring radius"
-        if other.shape == chosen.shape or other.word == "line up" or label:
-            continue
+        if other.shape == chosen.shape or other.word in ("line up", "wall") or label:
+            continue  # "a heart on a vertical wall": the wall is the plane
         between = {words.word(j) for j in range(min(end, chosen.index), max(end, chosen.index))}
         if other.index < chosen.index and between <= {"", "-", "shaped", "based"}:
             continue  # an adjective right before the chosen shape

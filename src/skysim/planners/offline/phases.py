@@ -42,7 +42,8 @@ def _homing(scan: Scan, notes: list[str]) -> RelativeSpec:
 def _mirroring(scan: Scan, notes: list[str]) -> RelativeSpec:
     front = [scan.use_phrase(p) for p in ("front to back", "back to front", "forward and back",
                                           "front and back", "back and forth")]
-    side = [scan.use_phrase(p) for p in ("left to right", "right to left", "left and right",
+    side = [scan.use_phrase(p) for p in ("left side to right side", "left to right",
+                                         "right to left", "left and right",
                                          "left right", "sideways")]
     if any(front) and any(side):
         raise CommandNotUnderstood("asked to mirror both left-right and front-back")

@@ -156,6 +156,10 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
         target = _fill(spec.point, centroid)
         return translate(positions, target - centroid)
     if spec.action == "altitude":
+        if np.ptp(positions[:, 2]) <= FLAT_SPREAD_M:  # a flat swarm: every drone to that height
+            notes.append(f"every drone to {spec.altitude:g} m")
+            return np.column_stack([positions[:, :2], np.full(len(positions), spec.altitude)])
+        notes.append(f"the formation's centre to {spec.altitude:g} m, its shape kept")
         return set_altitude(positions, spec.altitude)
     if spec.action == "rotate":
         pivot = None if spec.point is None else _fill(spec.point, centroid)[:2]
@@ -198,6 +202,11 @@ def _factor(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> floa
     notes.append(f"{spec.measure} {now:.2f} m -> {new:.2f} m: scaling by {new / now:.3g} "
                  "about the formation's centre")
     return new / now
+
+
+FLAT_SPREAD_M = 0.6
+"""A swarm whose heights differ less than this is flat: "climb to 3 m" puts each drone at 3 m;
+a taller formation (a sphere) keeps its shape and moves its centre there."""
 
 
 def _home_goals(positions: np.ndarray, ctx: PlanContext) -> np.ndarray:

@@ -43,8 +43,9 @@ def find_range(scan: Scan) -> RangeMatch | None:
                 continue
             for join in joins:
                 size = len(join.split())
-                high = coordinate(scan.quantity_at(_skip_z(scan, low.end + size)))
-                if scan.matches(low.end, join) and high is not None:
+                gap = _end_words(scan, low.end)  # "from 1 m at one end to 3 m at the other"
+                high = coordinate(scan.quantity_at(_skip_z(scan, low.end + gap + size)))
+                if scan.matches(low.end + gap, join) and high is not None:
                     unit_given = low.dim == "length" or high.dim == "length"
                     if unit_given and low.value != high.value:
                         return _range(scan, i, low, high)
@@ -82,6 +83,15 @@ def _ends(scan: Scan) -> RangeMatch | None:
     return RangeMatch(low.value, high.value, frozenset(low_words | high_words))
 
 
+_END_PHRASES = ("at # end", "at the bottom", "at the base", "at the back", "at the start",
+                "on one side", "at the low end")
+
+
+def _end_words(scan: Scan, j: int) -> int:
+    """How many tokens of "at one end" (and the like) start at ``j``."""
+    return next((len(p.split()) for p in _END_PHRASES if scan.matches(j, p)), 0)
+
+
 def _skip_z(scan: Scan, j: int) -> int:
     """Past "z =" or "z:" at token ``j``."""
     if scan.word(j) == "z" and scan.word(j + 1) in ("=", ":"):
@@ -91,6 +101,11 @@ def _skip_z(scan: Scan, j: int) -> int:
 
 def _range(scan: Scan, i: int, low: Quantity, high: Quantity) -> RangeMatch:
     tokens = set(range(i, high.end))
+    for phrase in ("at the other end", "at the other", "on the other side", "at the top",
+                   "at the far end",
+                   "at the front", "at the tip", "at the end"):
+        if scan.matches(high.end, phrase):
+            tokens.update(range(high.end, high.end + len(phrase.split())))
     for j in (i - 1, i - 2, high.end, high.end + 1):
         if scan.word(j) in _RANGE_WORDS or scan.word(j) in ("in", "of"):
             tokens.add(j)

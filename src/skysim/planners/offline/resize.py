@@ -32,6 +32,8 @@ def scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
         return _resize_to(scan, length, grow, shrink)
     for word in MEASURES:  # "halve the radius": every size scales alike
         scan.use_phrase(word)
+    if scan.words() & {"gaps", "gap", "distance", "spacing"}:
+        scan.use_phrase("between")
     down, up = scan.use_phrase("down"), scan.use_phrase("up")  # "scale down", "tighten up"
     shrink = shrink or down or (up and "tighten" in scan.words())
     grow = grow or (up and "tighten" not in scan.words())
@@ -58,7 +60,8 @@ def _factor(scan: Scan, grow: bool, shrink: bool, notes: list[str]) -> float:
             if to or not (grow or shrink):
                 return q.value
             return 1.0 + q.value if grow else 1.0 - q.value
-        by = scan.word(q.start - 1) == "by" or scan.matches(q.start - 2, "by a")
+        by = scan.word(q.start - 1) == "by" or scan.matches(q.start - 2, "by a") or \
+            scan.word(q.end) in _COMPARATIVES  # "a third smaller" is 2/3, not 1/3
         if q.bare and (grow or (shrink and by)) and 0 < q.value < 1:
             notes.append(f"read 'by {q.value:.3g}' as {'growing' if grow else 'shrinking'} "
                          f"by {q.value:.0%}")

@@ -134,6 +134,8 @@ def _read_range(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
         draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
         draft.set("radius" if draft.shape == "sphere" else "side",
                   span / 2 if draft.shape == "sphere" else span)
+    elif draft.shape == "line" and scan.words() & _SLOPES:
+        draft.heights = (found.low, found.high)  # "a line climbing from 1 m to 3 m": a slope
     elif draft.shape == "line":
         draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
         draft.set("length", span)
@@ -151,6 +153,8 @@ def _read_range(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
     return frozenset(i for i in found.tokens)
 
 
+_SLOPES = {"climbs", "climbing", "rises", "rising", "slope", "slopes", "sloping", "staircase",
+           "stairs", "ramp", "incline", "inclined", "diagonal"}
 _RAMPED = {"circle", "polygon", "triangle", "square", "star", "rings", "arc", "ellipse",
            "rectangle", "heart"}
 
