@@ -67,6 +67,10 @@ class ApfParams:
     """Speed limit, m/s."""
     clamp_attraction: bool = True
     """Clamp v_att at v_max before adding repulsion, as the paper's own code does."""
+    deadlock: bool = True
+    """Turn the attraction of drones the repulsion stops short of their goals to the right
+    (`skysim.safety.deadlock`, with the ``[cbf]`` ``deadlock_*`` thresholds), so symmetric
+    equilibria resolve; false is the paper's exact Eqs. 2-5."""
 
     def validate(self) -> None:
         for name in ("kp", "krep", "r_min", "v_max"):

@@ -6,7 +6,10 @@ import json
 
 from skysim.bench.safety import main, meets_targets
 from skysim.bench.safety_scenarios import box_lattice, make_case, scenarios_for
+from skysim.config import Config
 from skysim.formations import min_spacing
+
+R_SAFE = Config().apf.r_min + Config().cbf.margin_m  # 0.805 m: what the CBF promises
 
 
 def test_bench_safety_runs_small_and_writes_json_and_markdown(tmp_path, capsys):
@@ -20,7 +23,7 @@ def test_bench_safety_runs_small_and_writes_json_and_markdown(tmp_path, capsys):
     assert set(rows) == {("swap-opposite", "cbf"), ("swap-opposite", "none"),
                          ("converge", "cbf"), ("converge", "none")}
     cbf = rows[("swap-opposite", "cbf")]
-    assert cbf["collisions"] == 0 and cbf["d_min_m"] >= 0.79
+    assert cbf["collisions"] == 0 and cbf["d_min_m"] >= R_SAFE - 1e-6
     assert cbf["converged_fraction"] == 1.0 and cbf["meets_targets"]
     assert not rows[("converge", "cbf")]["goals_spaced"]
     for key in ("tick_ms_p50", "tick_ms_p99", "tick_ms_max", "intervention_mps", "deadlocks",

@@ -12,6 +12,7 @@ from skysim.telemetry.metrics import intervention_series
 from skysim.telemetry.recorder import Recording
 
 SWAP = "All drones swap positions with the drone directly opposite to you."
+R_SAFE = Config().apf.r_min + Config().cbf.margin_m  # 0.805 m: what the CBF promises
 
 
 def circle(n: int = 30, radius: float = 6.0, height: float = 2.0) -> np.ndarray:
@@ -24,7 +25,7 @@ def test_cbf_keeps_every_pair_apart_and_everyone_arrives_where_apf_dips_below_r_
     results = {name: fly(Config(filter=name), 30, [Step(SWAP)], positions=circle()).metrics
                for name in ("cbf", "apf")}
     cbf, apf = results["cbf"], results["apf"]
-    assert cbf["d_min_m"] >= 0.79 and cbf["collisions"] == 0
+    assert cbf["d_min_m"] >= R_SAFE - 1e-6 and cbf["collisions"] == 0
     assert cbf["converged"] and cbf["segments"][-1]["converged"]
     assert apf["d_min_m"] < 0.79  # the paper's APF lets pairs inside its safety radius
     assert cbf["d_min_m"] > apf["d_min_m"] + 0.3

@@ -15,6 +15,12 @@ When False, the raw v_att of Eq. 3 enters Eq. 2. The published ROS node
 (``swarm_controller_node.py``) computes the clamp but, with APF on, adds v_rep to the raw
 attraction, i.e. behaves as ``clamp_attraction=False``.
 
+Deadlocks (`ApfFilter`, ``ApfParams.deadlock``, on by default): Eqs. 2-5 have exact
+equilibria short of the goals (the antipodal swap from a circle: every attraction balanced by
+the repulsion), so the filter applies `skysim.safety.deadlock`'s right-hand rule to the
+attraction of blocked drones; with no drone blocked the output is exactly Eqs. 2-5, and
+``deadlock = false`` is the paper's filter. `apf_velocities` is always the pure Eqs. 2-5.
+
 Coincident drones: for d_ij < COINCIDENT_M, n_ij is undefined; we use n_ij = sign(i - j) X,
 so the lower-index drone of the pair is pushed towards -X and the higher-index one towards
 +X with the full Krep (r_min - d_ij). This keeps n_ij = -n_ji and never produces NaN. (The
@@ -33,6 +39,7 @@ from scipy.spatial import cKDTree
 
 from skysim.config import ApfParams, Config
 from skysim.safety.base import FILTERS
+from skysim.safety.deadlock import DeadlockResolver
 from skysim.types import FilterResult, SwarmState, as_points
 
 COINCIDENT_M = 1e-9
@@ -133,19 +140,32 @@ def apf_velocities(positions: Any, goals: Any, params: ApfParams
     """
     p, g = check_inputs(positions, goals)
     v, clamped = attraction(p, g, params)
+    v, active, _, info = apf_command(p, v, clamped, params)
+    return v, active, info
+
+
+def apf_command(p: np.ndarray, v_att: np.ndarray, clamped: np.ndarray, params: ApfParams
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, int]]:
+    """Eqs. 4, 2 and 5 on a given attraction: v_cmd = sat(v_att + sum_j v_rep,ij, v_max).
+
+    p: (N, 3) m, world. v_att: (N, 3) m/s, overwritten with the command. clamped: (N,) bool,
+    rows the attraction clamp shortened. Returns (velocities (N, 3) m/s, active (N,) bool,
+    repelled (N,) bool: drones with a neighbour inside r_min, info as `apf_velocities`).
+    """
+    v = v_att
     i, j = candidate_pairs(p, params.r_min)
-    active = np.zeros(p.shape[0], dtype=bool)
+    repelled = np.zeros(p.shape[0], dtype=bool)
     pairs = 0
     if i.size:
         v_rep, i, j = repulsion(p, i, j, params)
         pairs = int(i.size)
         if pairs:
             v += v_rep
-            active[i] = True
-            active[j] = True
+            repelled[i] = True
+            repelled[j] = True
     saturated = saturate(v, params.v_max) | clamped
-    active |= saturated
-    return v, active, {"pairs": pairs, "saturated": int(saturated.sum())}
+    active = repelled | saturated
+    return v, active, repelled, {"pairs": pairs, "saturated": int(saturated.sum())}
 
 
 def apf_params(settings: Config | ApfParams | None) -> ApfParams:
@@ -157,17 +177,42 @@ def apf_params(settings: Config | ApfParams | None) -> ApfParams:
 
 @FILTERS.register("apf")
 class ApfFilter:
-    """The paper's APF safety filter as a `SafetyFilter`; build with a Config or ApfParams."""
+    """The paper's APF safety filter as a `SafetyFilter`; build with a Config or ApfParams.
+
+    With ``apf.deadlock`` (the default) it keeps `skysim.safety.deadlock`'s per-drone blocked
+    timers, the same resolver the CBF uses (thresholds from ``Config.cbf``; the defaults when
+    built from bare ApfParams): a drone the repulsion holds short of its goal has its
+    attraction turned to the right, so the symmetric equilibrium of an antipodal swap becomes
+    a roundabout. Only the attraction entering Eq. 2 changes; while no drone is blocked the
+    output is exactly Eqs. 2-5. With the raw attraction (``clamp_attraction = false``) the
+    resolver sees the clamped one and its change is added to the raw one.
+    """
 
     name = "apf"
 
     def __init__(self, settings: Config | ApfParams | None = None) -> None:
         self.params = apf_params(settings)
+        self.deadlock: DeadlockResolver | None = None
+        if self.params.deadlock:
+            config = settings if isinstance(settings, Config) else Config()
+            self.deadlock = DeadlockResolver(config.cbf, self.params.r_min,
+                                             config.sim.goal_tolerance_m, config.geofence.z_max)
 
     def filter(self, state: SwarmState, goals: np.ndarray, dt: float) -> FilterResult:
-        """goals: (N, 3) m, world. dt (s) is unused: APF maps state to velocity directly.
-
-        Returns velocities (N, 3) m/s world, bounded by v_max.
-        """
-        velocities, active, info = apf_velocities(state.positions, goals, self.params)
+        """goals: (N, 3) m, world; dt: s (advances the deadlock timers; Eqs. 2-5 do not
+        use it). Returns velocities (N, 3) m/s world, bounded by v_max."""
+        if self.deadlock is None:
+            velocities, active, info = apf_velocities(state.positions, goals, self.params)
+            return FilterResult(velocities, active, info)
+        p, g = check_inputs(state.positions, goals)
+        v_att, clamped = attraction(p, g, self.params)
+        clamp = self.params.clamp_attraction
+        nominal = v_att.copy()  # the resolver keeps it (and its bias); apf_command does not
+        if not clamp:
+            saturate(nominal, self.params.v_max)  # the resolver judges the clamped one
+        biased = self.deadlock.bias(p, g, nominal)
+        if biased is not nominal:
+            v_att = biased.copy() if clamp else v_att + (biased - nominal)
+        velocities, active, repelled, info = apf_command(p, v_att, clamped, self.params)
+        info.update(self.deadlock.update(p, g, nominal, velocities, dt, crowded=repelled))
         return FilterResult(velocities, active, info)

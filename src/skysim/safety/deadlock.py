@@ -1,4 +1,4 @@
-"""Deadlock detection and resolution for reactive safety filters (used by the CBF filter).
+"""Deadlock detection and resolution for reactive safety filters (used by CBF and APF).
 
 A drone is *blocked* in a tick when it is farther than the goal tolerance from its goal,
 its nominal speed is not negligible, it has a neighbour row in the filter, the filter
@@ -18,9 +18,11 @@ Resolution: the nominal velocity of a drone with b_i > 0 is turned to the drone'
 Two drones meeting head-on both turn right and pass each other; a ring of drones swapping
 through its centre forms a roundabout. The rule is the same for every drone, so it is
 consistent, and it changes only the *nominal*: the CBF still certifies every command, so
-the separation guarantee is untouched. Drones whose goal lies within r_min of another
-drone's goal (converge-to-a-point) can never all arrive; they get no bias, so such a
-swarm settles (and the session reports it as stalled) instead of circling forever.
+the separation guarantee is untouched. (Under APF, `skysim.safety.apf.ApfFilter`, the
+nominal is the clamped attraction and the rotated one enters Eq. 2 in its place.) Drones
+whose goal lies within r_min of another drone's goal (converge-to-a-point) can never all
+arrive; they get no bias, so such a swarm settles (and the session reports it as stalled)
+instead of circling forever.
 A steep nominal (climbing or descending through other layers) turns towards v x X
 instead, so conflicts between layers are resolved the same way.
 
