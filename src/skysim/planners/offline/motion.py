@@ -68,7 +68,10 @@ def movement(scan: Scan, action: str, notes: list[str]) -> RelativeSpec:
         scan.use(*(i for i, t in enumerate(scan.tokens) if t.text in _TARGET_MARKS))
         for phrase in _TARGET_WORDS:
             scan.use_phrase(phrase)
-        return RelativeSpec("altitude", altitude=length_m(target, "altitude", allow_zero=True))
+        each = any(scan.use_phrase(p) for p in ("every drone", "each drone", "all drones",
+                                                 "every one of you", "each of you"))
+        return RelativeSpec("altitude", altitude=length_m(target, "altitude", allow_zero=True),
+                            axis="each" if each else None)
     if action == "hold":
         return RelativeSpec("hold")
     if action in ("climb", "descend"):  # "increase the altitude by 1 m"

@@ -36,10 +36,19 @@ def orientation(scan: Scan, shape: str) -> tuple[str, str | None]:
                     raise CommandNotUnderstood("asked for a vertical figure in the "
                                                "horizontal x-y plane")
                 plane, axis = named_plane, normal
-    axis = _axis_word(scan) or axis
     facing = _facing(scan)
     if facing is not None and shape != "line":
         plane, axis = "vertical", facing
+    said = _axis_word(scan)
+    if said is not None:
+        named, words = said
+        if shape in ("line", "helix", "cylinder"):  # the direction or axis itself
+            axis = named
+        elif plane == "vertical" and named in ("x", "y") and facing is None:
+            axis = {"x": "y", "y": "x"}[named]  # "upright along the y axis": it spans y
+        else:
+            return plane, axis  # an axis word that would change nothing is left unused
+        scan.use(*words)
     if shape == "line" and axis is None:
         axis = "z" if plane == "vertical" else _line_heading(scan)
     return plane, axis
@@ -64,14 +73,15 @@ def _facing(scan: Scan) -> str | None:
     return "x" if wall else None
 
 
-def _axis_word(scan: Scan) -> str | None:
+def _axis_word(scan: Scan) -> tuple[str, list[int]] | None:
+    """"along the x axis", "in the y direction": the axis and the tokens that named it."""
     for i, tok in enumerate(scan.tokens):
-        if tok.text in lx.AXIS_WORDS and (scan.word(i + 1) in ("axis", "direction")
-                                          or scan.word(i - 1) in ("along", "to")):
-            scan.use(i, *(k for k in (i + 1,) if scan.word(k) in ("axis", "direction")))
+        if tok.text in lx.AXIS_WORDS and i not in scan.used and (
+                scan.word(i + 1) in ("axis", "direction") or scan.word(i - 1) in ("along", "to")):
+            words = [i, *(k for k in (i + 1,) if scan.word(k) in ("axis", "direction"))]
             lead = i - 2 if scan.word(i - 1) == "the" else i - 1
-            scan.use(*(k for k in (lead,) if scan.word(k) in _HEADING))
-            return lx.AXIS_WORDS[tok.text]
+            words += [k for k in (lead,) if scan.word(k) in _HEADING]
+            return lx.AXIS_WORDS[tok.text], words
     return None
 
 

@@ -156,7 +156,7 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
         target = _fill(spec.point, centroid)
         return translate(positions, target - centroid)
     if spec.action == "altitude":
-        if np.ptp(positions[:, 2]) <= FLAT_SPREAD_M:  # a flat swarm: every drone to that height
+        if np.ptp(positions[:, 2]) <= FLAT_SPREAD_M or spec.axis == "each":  # every drone
             notes.append(f"every drone to {spec.altitude:g} m")
             return np.column_stack([positions[:, :2], np.full(len(positions), spec.altitude)])
         notes.append(f"the formation's centre to {spec.altitude:g} m, its shape kept")

@@ -24,8 +24,10 @@ class RelativeSpec:
         (each drone reflected through the centroid's plane normal to ``axis``, "x" or "y").
         A "scale" may instead name a ``measure`` of the current formation ("radius",
         "diameter", "width", "spacing") and its new value ``target`` or its ``change``, m:
-        the factor then comes from the formation as it is. "heights": x, y kept, heights
-        spread evenly from ``altitude`` to ``target`` m (around the formation, or along it).
+        the factor then comes from the formation as it is. For "altitude", ``axis = "each"``
+        means every drone goes to that height ("bring every drone to 3 m"); otherwise a flat
+        swarm does and a taller formation moves its centre there, keeping its shape.
+        "heights": x, y kept, heights spread evenly from ``altitude`` to ``target`` m (around the formation, or along it).
     """
 
     action: str
