@@ -27,7 +27,8 @@ class RelativeSpec:
         the factor then comes from the formation as it is. For "altitude", ``axis = "each"``
         means every drone goes to that height ("bring every drone to 3 m"); otherwise a flat
         swarm does and a taller formation moves its centre there, keeping its shape.
-        "heights": x, y kept, heights spread evenly from ``altitude`` to ``target`` m (around the formation, or along it).
+        "heights": x, y kept, heights spread evenly from ``altitude`` to ``target`` m (around
+        the formation, or along it).
     """
 
     action: str
