@@ -236,3 +236,19 @@ def test_a_range_written_with_z_is_a_range_not_a_point():
     goals = plan("vertical column of 4 drones from z = 1 m to z = 4 m at x = 0, y = 0",
                  n=4).goals
     assert np.allclose(sorted(goals[:, 2]), [1, 2, 3, 4]) and np.allclose(goals[:, :2], 0)
+
+
+def test_every_drone_to_a_height_flattens_and_a_tall_formation_keeps_its_shape():
+    start = np.array([[0, 0, 1.0], [1, 0, 1.0], [0, 1, 2.0]])
+    assert np.allclose(plan("bring every drone to 3 m", start).goals[:, 2], 3.0)
+    sphere = plan("form a sphere of radius 2 m").goals
+    moved = plan("climb to 3 m", sphere).goals
+    assert np.isclose(moved[:, 2].mean(), 3.0) and np.isclose(np.ptp(moved[:, 2]),
+                                                              np.ptp(sphere[:, 2]))
+
+
+def test_upright_along_an_axis_spans_that_axis_and_an_ignored_axis_word_is_refused():
+    goals = plan("stand a 2 by 5 grid upright along the y axis", n=10).goals
+    assert np.ptp(goals[:, 0]) < 1e-9 and np.ptp(goals[:, 1]) > 1
+    with pytest.raises(CommandNotUnderstood, match="x axis"):
+        parse_command("a grid along the x axis")
