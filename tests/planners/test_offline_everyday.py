@@ -252,3 +252,18 @@ def test_upright_along_an_axis_spans_that_axis_and_an_ignored_axis_word_is_refus
     assert np.ptp(goals[:, 0]) < 1e-9 and np.ptp(goals[:, 1]) > 1
     with pytest.raises(CommandNotUnderstood, match="x axis"):
         parse_command("a grid along the x axis")
+
+
+@pytest.mark.parametrize("text,size", [("rectangle 4 m along x and 2 m along y, at 2 m", (4, 2)),
+                                       ("an oval 6 m long in x and 4 m wide in y", (6, 4)),
+                                       ("a rectangle 4 m along y and 2 m along x", (2, 4))])
+def test_sizes_along_named_axes(text, size):
+    assert np.allclose(np.ptp(plan(text, n=12).goals, axis=0)[:2], size)
+
+
+@pytest.mark.parametrize("text,low,high", [
+    ("form a cone, tip at 4 m, base radius 2 m at 1 m", 1, 4),
+    ("square pyramid: base 2 m on a side at 1 m, apex at 3 m", 1, 3)])
+def test_a_tip_and_a_base_height(text, low, high):
+    z = plan(text).goals[:, 2]
+    assert np.isclose(z.min(), low) and np.isclose(z.max(), high)

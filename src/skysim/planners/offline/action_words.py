@@ -16,7 +16,9 @@ VERB_GROUPS = {"takeoff": {"takeoff", "climb"}, "land": {"land", "descend", "mov
 _ABOUT_CENTRE = ("about its centroid", "around its centroid", "about its centre",
                  "about its center", "around its centre", "around its center",
                  "about the centroid", "around the centroid", "about the centre of the formation",
-                 "about the formation's centre")
+                 "about the formation's centre", "about the centre", "about the center",
+                 "around the centre", "around the center", "about the middle",
+                 "around the middle")
 _ACTION_WORDS = {
     "swap": ("opposite number", "across the centre", "across the center", "across the middle",
              "opposite", "across", "directly", "partner", "counterpart", "whoever",

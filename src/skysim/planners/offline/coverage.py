@@ -32,6 +32,7 @@ FILLER_WORDS = frozenset({
     "give", "thing", "things", "lot", "immediately", "capital", "air", "whose", "much",
     "gently", "carefully", "smoothly", "safely", "neighbouring", "neighboring", "adjacent",
     "consecutive", "successive", "inter", "our", "class", "watch", "search", "everything",
+    "survey", "field",
     "single", "about", "around",
     "roughly", "approximately",
     "approx", "exactly", "precisely", "nicely", "neatly", "also", "too", "again", "same",

@@ -155,6 +155,7 @@ POSTFIX_ROLES: dict[str, str] = {
     "inner radius": "inner_radius", "outer radius": "outer_radius",
     "off the ground": "altitude", "above the ground": "altitude",
     "above ground level": "altitude", "above the ground level": "altitude",
+    "off the deck": "altitude", "on a side": "side", "on each side": "side",
     "from the centre": "radius", "from the center": "radius", "gaps between": "spacing",
     "gap between": "spacing", "between drones": "spacing", "between each": "spacing",
     "above ground": "altitude", "above the floor": "altitude",
@@ -232,7 +233,8 @@ AXIS_WORDS = {"x": "x", "y": "y", "z": "z"}
 # ---------------------------------------------------------------- relative commands
 DIRECTIONS: dict[str, tuple[float, float, float]] = {
     "forward": (1, 0, 0), "forwards": (1, 0, 0), "ahead": (1, 0, 0), "front": (1, 0, 0),
-    "advance": (1, 0, 0), "retreat": (-1, 0, 0), "fwd": (1, 0, 0), "back": (-1, 0, 0),
+    "advance": (1, 0, 0), "retreat": (-1, 0, 0), "rear": (-1, 0, 0), "fwd": (1, 0, 0),
+    "back": (-1, 0, 0),
     "backward": (-1, 0, 0), "backwards": (-1, 0, 0),
     "reverse": (-1, 0, 0),
     "behind": (-1, 0, 0), "rearward": (-1, 0, 0),
@@ -268,7 +270,7 @@ ACTION_VERBS: dict[str, str] = {
     "reduce": "scale", "decrease": "scale",
     "set": "move", "change": "move", "adjust": "move", "bring": "move",
     "swap": "swap", "exchange": "swap", "trade": "swap",
-    "land": "land", "touchdown": "land", "takeoff": "takeoff", "launch": "takeoff",
+    "land": "land", "touchdown": "land", "park": "land", "takeoff": "takeoff", "launch": "takeoff",
     "return": "home", "mirror": "mirror", "flip": "mirror", "reflect": "mirror",
     "converge": "converge", "gather": "converge", "meet": "converge",
     "collapse": "converge", "cluster": "converge", "assemble": "converge",

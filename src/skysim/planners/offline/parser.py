@@ -35,7 +35,7 @@ _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "h
                 "gather", "round", "assemble", "regroup", "edge", "plane", "generate",
                 "produce", "floating", "sitting", "apex", "tip", "reshape", "hanging", "lying",
                 "starting", "change", "turn", "transform", "straighten", "stack", "stand",
-                "upright", "fill", "climbs", "rises", "rising", "slopes", "sloping"}
+                "upright", "fill", "climbs", "rises", "rising", "slopes", "sloping", "huddle"}
 """Words a shape command may use around its shape: "fly in a ring", "a regular polygon"."""
 _ROW_OF = {"bottom", "top", "lowest", "highest", "first", "last", "front", "back", "each",
            "every", "middle"}

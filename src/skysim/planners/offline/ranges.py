@@ -77,6 +77,11 @@ def _ends(scan: Scan) -> RangeMatch | None:
             else None
         if end is not None and end not in found:
             found[end] = (q, set(range(j, q.end)))
+    if "high" in found and "low" not in found:  # "tip at 4 m, base radius 2 m at 1 m"
+        base = next((q for q in scan.quantities if q.dim == "length" and q.start not in
+                     found["high"][1] and scan.word(q.start - 1) == "at"), None)
+        if base is not None:
+            found["low"] = (base, {q for q in range(base.start - 1, base.end)})
     if len(found) < 2 or not found["low"][0].value < found["high"][0].value:
         return None
     (low, low_words), (high, high_words) = found["low"], found["high"]

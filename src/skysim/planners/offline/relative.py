@@ -56,7 +56,11 @@ def find_action(scan: Scan) -> str | None:
         return "move"  # "left 2 m", "up 1 m"
     if action == "move" and not directions(scan) and any(w in MEASURES for w in scan.words()):
         return "scale"  # "set the spacing to 2 m"
-    if action == "scale" and scan.words() & {"altitude", "height", "elevation"}:
+    for phrase in ("same height", "same altitude", "keep the height", "keep the altitude"):
+        scan.use_phrase(phrase)  # a resize keeps the height anyway
+    heights = {"altitude", "height", "elevation"}
+    if action == "scale" and scan.words() & heights and not (
+            scan.words() & (set(MEASURES) - heights)) and not scan.has("same height"):
         # "increase the altitude by 1 m" is a climb, not a resize
         return "descend" if any(scan.has(w) for w in lx.SHRINK_WORDS) else "climb"
     return action

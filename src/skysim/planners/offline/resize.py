@@ -32,6 +32,8 @@ def scaling(scan: Scan, notes: list[str]) -> RelativeSpec:
         return _resize_to(scan, length, grow, shrink)
     for word in MEASURES:  # "halve the radius": every size scales alike
         scan.use_phrase(word)
+    if "spread" in scan.words():
+        scan.use_phrase("out")
     if scan.words() & {"gaps", "gap", "distance", "spacing"}:
         scan.use_phrase("between")
     down, up = scan.use_phrase("down"), scan.use_phrase("up")  # "scale down", "tighten up"

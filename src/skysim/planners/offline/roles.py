@@ -223,8 +223,8 @@ def bind(scan: Scan, used: frozenset[int]) -> list[Bound]:
             of_you = (q.end, q.end + 1, q.end + 2) if scan.word(q.end) == "of" else (q.end,)
             out.append(Bound(q, counts[q.start], after_at, of_you))
         elif role is not None:
-            same = {after[q.start][0], role} <= {"altitude", "height"} or \
-                after[q.start][0] == role  # "spaced 1.2 m apart": both label it
+            pair = {after[q.start][0], role}  # "spaced 1.2 m apart": both label it
+            same = pair <= {"altitude", "height"} or pair <= {"base", "side"} or len(pair) == 1
             out.append(Bound(q, role, after_at, label + (after[q.start][1] if same else ())))
         elif after_at and after[q.start][1][-1] in prefixes:
             out.append(Bound(q, None, after_at))  # "at 3 m radius 2": the label is the 2's
@@ -263,14 +263,16 @@ def _prefix(scan: Scan, q: Quantity, inside: set[int]
         if pair in lx.PREFIX_ROLES:
             return lx.PREFIX_ROLES[pair], _at_before(scan, j - 2), (j - 1, j)
         if word in lx.PREFIX_ROLES:
-            return lx.PREFIX_ROLES[word], _at_before(scan, j - 1), (j,)
+            centre = (j - 2, j - 1) if scan.word(j - 1) == "at" and scan.word(j - 2) in (
+                "centre", "center", "centred", "centered", "middle") else ()
+            return lx.PREFIX_ROLES[word], _at_before(scan, j - 1), (*centre, j)
         if word == "at":  # "middle at 3 m": the centre's altitude; "bottom row at 1 m"
             pair = f"{scan.word(j - 2)} {scan.word(j - 1)}"
             if lx.PREFIX_ROLES.get(pair) == "bottom":
                 return "bottom", True, (j - 2, j - 1)
             if lx.PREFIX_ROLES.get(scan.word(j - 1)) == "bottom":
                 return "bottom", True, (j - 1,)
-            lead = scan.word(j - 1) in ("middle", "centre", "center")
+            lead = scan.word(j - 1) in ("middle", "centre", "center", "centred", "centered")
             return ("altitude" if lead else None), True, ((j - 1,) if lead else ())
         if word not in lx.FILLERS:
             break

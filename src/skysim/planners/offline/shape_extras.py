@@ -38,6 +38,29 @@ def read_dimensions(scan: Scan, draft: Any) -> frozenset[int]:
     return frozenset()
 
 
+_AXIS_SIZES = {"rectangle": {"x": "length", "y": "width"}, "ellipse": {"x": "depth", "y": "width"}}
+_SIZE_LABELS = ("long", "wide", "deep", "across", "in length", "in width")
+
+
+def read_axis_sizes(scan: Scan, draft: Any) -> frozenset[int]:
+    """"4 m along x and 2 m along y", "6 m long in x": each size goes to its axis."""
+    table = _AXIS_SIZES.get(draft.shape)
+    if table is None:
+        return frozenset()
+    used = set()
+    for q in scan.quantities:
+        j = q.end
+        label = next((p for p in _SIZE_LABELS if scan.matches(j, p)), None)
+        j += len(label.split()) if label else 0
+        if scan.word(j) not in ("along", "in", "on") or scan.word(j + 1) not in table:
+            continue
+        k = j + 2 if scan.word(j + 2) not in ("axis", "direction") else j + 3
+        draft.set(table[scan.word(j + 1)], _positive(q))
+        scan.use_span(q.start, k)
+        used.add(q.start)
+    return frozenset(used)
+
+
 def _positive(q: Quantity) -> float:
     if q.dim not in (None, "length") or not q.value > 0:
         raise CommandNotUnderstood(f"a size must be a positive length, got {q.value:g}")

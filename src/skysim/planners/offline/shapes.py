@@ -17,7 +17,12 @@ from skysim.planners.offline.orientation import orientation
 from skysim.planners.offline.quantities import Quantity, Scan
 from skysim.planners.offline.ranges import HEIGHT_WORDS, find_range
 from skysim.planners.offline.roles import Bound, bind, find_grid, find_point
-from skysim.planners.offline.shape_extras import add_ring_radius, read_dimensions, read_text
+from skysim.planners.offline.shape_extras import (
+    add_ring_radius,
+    read_axis_sizes,
+    read_dimensions,
+    read_text,
+)
 from skysim.planners.offline.shape_tables import COUNT_PARAMS, PARAM_MAP
 
 
@@ -123,7 +128,8 @@ def _read_range(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
     if found is None:
         return frozenset()
     before = scan.word(min(found.tokens) - 1)
-    if lx.PREFIX_ROLES.get(before, "altitude") not in ("altitude", "height"):
+    if scan.word(min(found.tokens)) in ("from", "between") and lx.PREFIX_ROLES.get(
+            before, "altitude") not in ("altitude", "height"):
         raise CommandNotUnderstood(f"understood a {draft.shape} with a {before} from "
                                    f"{found.low:g} to {found.high:g} m: give one {before}")
     span = found.high - found.low
@@ -160,7 +166,7 @@ _RAMPED = {"circle", "polygon", "triangle", "square", "star", "rings", "arc", "e
 
 
 def _read_grid(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
-    sizes = read_dimensions(scan, draft)
+    sizes = read_dimensions(scan, draft) | read_axis_sizes(scan, draft)
     if sizes:
         return sizes
     counts, used = find_grid(scan)
