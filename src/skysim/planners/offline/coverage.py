@@ -50,7 +50,8 @@ FILLER_WORDS = frozenset({
 FILLER_PHRASES = ("give me", "show me", "for me", "let me see", "right now", "at once",
                   "right where", "right here", "right there", "straight up", "straight down",
                   "form up", "around its edge", "around the edge", "round the edge",
-                  "at least", "out into",
+                  "at least", "out into", "at their current x , y", "at their current x and y",
+                  "at their current positions", "at their current position",
                   "right away", "straight away", "in the air", "all right")
 """Phrases that say nothing about the flight, though a word of them may elsewhere."""
 

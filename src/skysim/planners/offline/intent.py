@@ -27,6 +27,11 @@ NEGATIONS = frozenset({
     "wouldnt", "couldnt", "shant", "avoid", "refrain", "forbid", "forbidden", "prohibit",
     "prohibited", "without", "nope", "nah",
 })
+KEPT_PHRASES = ("without changing x or y", "without changing x and y",
+                "without changing their x or y", "without changing their x and y",
+                "without changing x y", "without moving sideways", "without moving left or right",
+                "without changing the shape", "without changing the formation")
+"""Phrases with "without" that say what stays the same, not what must not happen."""
 CONDITIONS = frozenset({
     "if", "unless", "when", "whenever", "until", "till", "til", "wait", "waiting", "after",
     "before", "while", "whilst", "provided", "providing", "assuming", "otherwise", "later",
@@ -65,7 +70,10 @@ def check_intent(scan: Scan) -> None:
         said = said if len(said) <= 80 else said[:77] + "..."
         raise NotFlown(f"'{said}' is a question, not a command: nothing is flown",
                        "question", question)
-    negation = next((t.text for t in scan.tokens if t.text in NEGATIONS), None)
+    for phrase in KEPT_PHRASES:  # "without changing x or y" keeps something; it forbids nothing
+        scan.use_phrase(phrase)
+    negation = next((t.text for i, t in enumerate(scan.tokens)
+                     if t.text in NEGATIONS and i not in scan.used), None)
     if negation is not None:
         raise NotFlown(f"not flown: '{negation}' forbids or negates the motion, so nothing "
                        "changes (to stop the swarm, say 'hold position')", "negation", negation)

@@ -135,6 +135,10 @@ def _axis_values(scan: Scan) -> PointMatch | None:
     for i, tok in enumerate(scan.tokens):
         if tok.text not in _AXIS_INDEX or len(said.get(_AXIS_INDEX[tok.text], ())) != 1:
             continue  # "from z = 1 m to z = 4 m" is a range (``ranges``), not a point
+        if tok.text == "z" and scan.word(i - 1) == "at" and "bottom" in (
+                lx.PREFIX_ROLES.get(scan.word(i - 2)),
+                lx.PREFIX_ROLES.get(f"{scan.word(i - 3)} {scan.word(i - 2)}")):
+            continue  # "lowest row at z = 1 m": the bottom's height, not the centre's
         j = i + 1 if scan.word(i + 1) not in ("=", ":") else i + 2
         q = coordinate(scan.quantity_at(j))
         if q is not None:
@@ -266,12 +270,16 @@ def _prefix(scan: Scan, q: Quantity, inside: set[int]
             centre = (j - 2, j - 1) if scan.word(j - 1) == "at" and scan.word(j - 2) in (
                 "centre", "center", "centred", "centered", "middle") else ()
             return lx.PREFIX_ROLES[word], _at_before(scan, j - 1), (*centre, j)
+        if word in ("=", ":") and scan.word(j - 1) == "z":  # "bottom at z = 1 m"
+            j -= 2
+            continue
         if word == "at":  # "middle at 3 m": the centre's altitude; "bottom row at 1 m"
             pair = f"{scan.word(j - 2)} {scan.word(j - 1)}"
+            glue = tuple(range(j, q.start))  # "at", or "at z ="
             if lx.PREFIX_ROLES.get(pair) == "bottom":
-                return "bottom", True, (j - 2, j - 1)
+                return "bottom", True, (j - 2, j - 1, *glue)
             if lx.PREFIX_ROLES.get(scan.word(j - 1)) == "bottom":
-                return "bottom", True, (j - 1,)
+                return "bottom", True, (j - 1, *glue)
             lead = scan.word(j - 1) in ("middle", "centre", "center", "centred", "centered")
             return ("altitude" if lead else None), True, ((j - 1,) if lead else ())
         if word not in lx.FILLERS:
