@@ -17,6 +17,8 @@ question.
 
 from __future__ import annotations
 
+import re
+
 from skysim.errors import NotFlown
 from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.quantities import Scan
@@ -32,6 +34,9 @@ KEPT_PHRASES = ("without changing x or y", "without changing x and y",
                 "without changing x y", "without moving sideways", "without moving left or right",
                 "without changing the shape", "without changing the formation")
 """Phrases with "without" that say what stays the same, not what must not happen."""
+_AS_WRITTEN = re.compile(r"\b(?:\w+n['’]t|dont|doesnt|cannot|not|never|no|none|nothing|"
+                         r"without|avoid|refrain|forbid\w*|prohibit\w*)\b", re.IGNORECASE)
+"""The negation as the user wrote it ("don't", not the parser's "not")."""
 CONDITIONS = frozenset({
     "if", "unless", "when", "whenever", "until", "till", "til", "wait", "waiting", "after",
     "before", "while", "whilst", "provided", "providing", "assuming", "otherwise", "later",
@@ -75,7 +80,9 @@ def check_intent(scan: Scan) -> None:
     negation = next((t.text for i, t in enumerate(scan.tokens)
                      if t.text in NEGATIONS and i not in scan.used), None)
     if negation is not None:
-        raise NotFlown(f"not flown: '{negation}' forbids or negates the motion, so nothing "
+        said = _AS_WRITTEN.search(scan.text)
+        word = said.group(0).lower() if said else negation
+        raise NotFlown(f"not flown: '{word}' forbids or negates the motion, so nothing "
                        "changes (to stop the swarm, say 'hold position')", "negation", negation)
     condition = _condition(scan)
     if condition is not None:
