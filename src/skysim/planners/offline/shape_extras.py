@@ -1,4 +1,5 @@
-"""Shape wording beyond one labelled number: "4 m by 2 m", "the letter H", two ring radii.
+"""Shape wording beyond one labelled number: "4 m by 2 m", "the letter H", two ring radii,
+"4 m along x", height ranges ("a helix from 1 m up to 4 m") and size words ("a big circle").
 
 Each reader takes the `Scan` and the shape's draft (``shapes.ShapeDraft``), sets what it
 read and marks the words it used.
@@ -9,7 +10,9 @@ from __future__ import annotations
 from typing import Any
 
 from skysim.errors import CommandNotUnderstood
+from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.quantities import Quantity, Scan
+from skysim.planners.offline.ranges import HEIGHT_WORDS, find_range
 
 _BY_PARAMS = {"rectangle": ("length", "width"), "ellipse": ("width", "depth")}
 _TEXT_LEADS = {"letter", "letters", "digit", "digits", "number", "word", "spell", "write",
@@ -111,3 +114,70 @@ def add_ring_radius(draft: Any, value: float) -> bool:
         return False
     draft.params["radii"] = tuple(sorted([*radii, value]))
     return True
+
+
+def read_size_word(scan: Scan, draft: Any) -> str | None:
+    """"a big circle": a size relative to the swarm and the fence, when none was given."""
+    said = set()
+    for phrase, size in lx.SIZE_ADJECTIVES.items():  # longest phrases first
+        length = len(phrase.split())
+        for i in scan.find(phrase):
+            if not scan.used & set(range(i, i + length)):
+                scan.use_span(i, i + length)
+                said.add(size)
+    if len(said - {None}) > 1:
+        raise CommandNotUnderstood(f"asked for sizes {' and '.join(sorted(said - {None}))} "
+                                   "at once")
+    size = next(iter(said - {None}), None)
+    if size is not None and any(key in draft.params for key in _SIZES):
+        draft.notes.append(f"'{size}' said along with a size: the size given is flown")
+    return size
+
+
+_SIZES = {"radius", "side", "length", "spacing", "outer_radius", "height", "base",
+          "base_radius", "width", "depth", "size", "major_radius", "radii"}
+
+
+def read_range(scan: Scan, draft: Any) -> frozenset[int]:
+    """"a tree from 1 m up to 4 m": base and height; "a sphere between 1 and 4 m": its size."""
+    found = find_range(scan)
+    if found is None:
+        return frozenset()
+    before = scan.word(min(found.tokens) - 1)
+    if scan.word(min(found.tokens)) in ("from", "between") and lx.PREFIX_ROLES.get(
+            before, "altitude") not in ("altitude", "height"):
+        raise CommandNotUnderstood(f"understood a {draft.shape} with a {before} from "
+                                   f"{found.low:g} to {found.high:g} m: give one {before}")
+    span = found.high - found.low
+    if draft.shape in ("tree", "pyramid", "helix", "cylinder", "tetrahedron"):
+        draft.altitude = found.low
+        draft.set("height", span)
+    elif draft.shape in ("sphere", "cube", "octahedron"):
+        draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
+        draft.set("radius" if draft.shape == "sphere" else "side",
+                  span / 2 if draft.shape == "sphere" else span)
+    elif draft.shape == "line" and scan.words() & _SLOPES:
+        draft.heights = (found.low, found.high)  # "a line climbing from 1 m to 3 m": a slope
+    elif draft.shape == "line":
+        draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
+        draft.set("length", span)
+        draft.vertical = True
+    elif draft.shape in _RAMPED:
+        draft.heights = (found.low, found.high)  # the heights rise around the figure
+        scan.use(*(i for i, t in enumerate(scan.tokens) if t.text in HEIGHT_WORDS))
+    else:
+        raise CommandNotUnderstood(f"understood a {draft.shape} spanning heights from "
+                                   f"{found.low:g} m to {found.high:g} m, but not how a "
+                                   f"{draft.shape} spans them")
+    draft.notes.append(f"read 'from {found.low:g} m to {found.high:g} m' as the heights it "
+                       "spans")
+    scan.use(*found.tokens)
+    return frozenset(i for i in found.tokens)
+
+
+_SLOPES = {"climbs", "climbing", "rises", "rising", "slope", "slopes", "sloping", "staircase",
+           "stairs", "ramp", "incline", "inclined", "diagonal"}
+
+
+_RAMPED = {"circle", "polygon", "triangle", "square", "star", "rings", "arc", "ellipse",
+           "rectangle", "heart"}

@@ -15,12 +15,13 @@ from skysim.formations.layout import FormationSpec
 from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.orientation import orientation
 from skysim.planners.offline.quantities import Quantity, Scan
-from skysim.planners.offline.ranges import HEIGHT_WORDS, find_range
 from skysim.planners.offline.roles import Bound, bind, find_grid, find_point
 from skysim.planners.offline.shape_extras import (
     add_ring_radius,
     read_axis_sizes,
     read_dimensions,
+    read_range,
+    read_size_word,
     read_text,
 )
 from skysim.planners.offline.shape_tables import COUNT_PARAMS, PARAM_MAP
@@ -61,7 +62,7 @@ def parse_shape(scan: Scan, shape: str, word: str) -> tuple[FormationSpec, Shape
         draft.params["points" if shape == "star" else "sides"] = lx.POLYGON_SIDES[word]
     used = _read_centre(scan, draft)
     used |= _read_grid(scan, draft)
-    used |= _read_range(scan, draft)
+    used |= read_range(scan, draft)
     if shape == "letter":
         used |= read_text(scan, draft)
     if shape in ("rectangle", "square", "triangle", "polygon", "star"):
@@ -83,32 +84,10 @@ def parse_shape(scan: Scan, shape: str, word: str) -> tuple[FormationSpec, Shape
         axis = "z"
     if shape == "cube":
         _cube_mode(scan, draft)
-    size = _size_word(scan, draft)
+    size = read_size_word(scan, draft)
     spec = FormationSpec(shape, dict(draft.params), draft.center, draft.altitude, plane, axis,
                          size)
     return spec, draft
-
-
-def _size_word(scan: Scan, draft: ShapeDraft) -> str | None:
-    """"a big circle": a size relative to the swarm and the fence, when none was given."""
-    said = set()
-    for phrase, size in lx.SIZE_ADJECTIVES.items():  # longest phrases first
-        length = len(phrase.split())
-        for i in scan.find(phrase):
-            if not scan.used & set(range(i, i + length)):
-                scan.use_span(i, i + length)
-                said.add(size)
-    if len(said - {None}) > 1:
-        raise CommandNotUnderstood(f"asked for sizes {' and '.join(sorted(said - {None}))} "
-                                   "at once")
-    size = next(iter(said - {None}), None)
-    if size is not None and any(key in draft.params for key in _SIZES):
-        draft.notes.append(f"'{size}' said along with a size: the size given is flown")
-    return size
-
-
-_SIZES = {"radius", "side", "length", "spacing", "outer_radius", "height", "base",
-          "base_radius", "width", "depth", "size", "major_radius", "radii"}
 
 
 def _read_centre(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
@@ -120,49 +99,6 @@ def _read_centre(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
         draft.notes.append(match.note)
     scan.use(*match.tokens, *match.used)
     return match.used
-
-
-def _read_range(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
-    """"a tree from 1 m up to 4 m": base and height; "a sphere between 1 and 4 m": its size."""
-    found = find_range(scan)
-    if found is None:
-        return frozenset()
-    before = scan.word(min(found.tokens) - 1)
-    if scan.word(min(found.tokens)) in ("from", "between") and lx.PREFIX_ROLES.get(
-            before, "altitude") not in ("altitude", "height"):
-        raise CommandNotUnderstood(f"understood a {draft.shape} with a {before} from "
-                                   f"{found.low:g} to {found.high:g} m: give one {before}")
-    span = found.high - found.low
-    if draft.shape in ("tree", "pyramid", "helix", "cylinder", "tetrahedron"):
-        draft.altitude = found.low
-        draft.set("height", span)
-    elif draft.shape in ("sphere", "cube", "octahedron"):
-        draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
-        draft.set("radius" if draft.shape == "sphere" else "side",
-                  span / 2 if draft.shape == "sphere" else span)
-    elif draft.shape == "line" and scan.words() & _SLOPES:
-        draft.heights = (found.low, found.high)  # "a line climbing from 1 m to 3 m": a slope
-    elif draft.shape == "line":
-        draft.center = (draft.center[0], draft.center[1], (found.low + found.high) / 2)
-        draft.set("length", span)
-        draft.vertical = True
-    elif draft.shape in _RAMPED:
-        draft.heights = (found.low, found.high)  # the heights rise around the figure
-        scan.use(*(i for i, t in enumerate(scan.tokens) if t.text in HEIGHT_WORDS))
-    else:
-        raise CommandNotUnderstood(f"understood a {draft.shape} spanning heights from "
-                                   f"{found.low:g} m to {found.high:g} m, but not how a "
-                                   f"{draft.shape} spans them")
-    draft.notes.append(f"read 'from {found.low:g} m to {found.high:g} m' as the heights it "
-                       "spans")
-    scan.use(*found.tokens)
-    return frozenset(i for i in found.tokens)
-
-
-_SLOPES = {"climbs", "climbing", "rises", "rising", "slope", "slopes", "sloping", "staircase",
-           "stairs", "ramp", "incline", "inclined", "diagonal"}
-_RAMPED = {"circle", "polygon", "triangle", "square", "star", "rings", "arc", "ellipse",
-           "rectangle", "heart"}
 
 
 def _read_grid(scan: Scan, draft: ShapeDraft) -> frozenset[int]:
