@@ -12,10 +12,10 @@ from skysim.cli import add_start_option, add_swarm_options, config_from_args, pr
 from skysim.cli_llm import add_llm_options, llm_config_from_args
 from skysim.config import Config
 from skysim.errors import InvalidInput
+from skysim.inputs import command_text
 from skysim.scenario import Scenario, Step, load_scenario, slugify
 
 DEFAULT_DRONES = 10
-MAX_COMMAND_CHARS = 2000
 
 
 def add_plan(commands: argparse._SubParsersAction) -> None:
@@ -42,7 +42,7 @@ def handle_plan(args: argparse.Namespace) -> int:
     from skysim.spawn import start_positions
     from skysim.types import SwarmState
 
-    text = _command_text(args.text)
+    text = command_text(args.text)
     config = config_from_args(args)
     positions, n = _swarm(args, config, None)
     if positions is None:
@@ -223,15 +223,6 @@ def _metres(value: float | None, n: int) -> str:
     return f"{value:.2f} m"
 
 
-def _command_text(text: str | None) -> str:
-    if text is None or not text.strip():
-        raise InvalidInput("the command text is empty; try \"Form a circle of radius 2 m\"")
-    if len(text) > MAX_COMMAND_CHARS:
-        raise InvalidInput(f"the command is {len(text)} characters; the limit is "
-                           f"{MAX_COMMAND_CHARS}")
-    return text.strip()
-
-
 def _scenario(args: argparse.Namespace) -> Scenario:
     if args.scenario and args.text:
         raise InvalidInput("give either TEXT or --scenario, not both")
@@ -239,7 +230,7 @@ def _scenario(args: argparse.Namespace) -> Scenario:
         return load_scenario(args.scenario)
     from skysim.planners.offline.sequence import split_steps
 
-    text = _command_text(args.text)
+    text = command_text(args.text)
     steps = split_steps(text)
     return Scenario(text, tuple(Step(step) for step in steps) if len(steps) > 1
                     else (Step(text),))

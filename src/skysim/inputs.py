@@ -13,6 +13,20 @@ MAX_POSITIONS_BYTES = 10_000_000
 """Refuse position files larger than this (10 MB is ~100k drones of text)."""
 
 
+MAX_COMMAND_CHARS = 2000
+"""Longest command text the command line and the ground station accept."""
+
+
+def command_text(text: object) -> str:
+    """``text`` stripped; `InvalidInput` when it is empty or over `MAX_COMMAND_CHARS`."""
+    if not isinstance(text, str) or not text.strip():
+        raise InvalidInput("the command text is empty; try \"Form a circle of radius 2 m\"")
+    if len(text) > MAX_COMMAND_CHARS:
+        raise InvalidInput(f"the command is {len(text)} characters; the limit is "
+                           f"{MAX_COMMAND_CHARS}")
+    return text.strip()
+
+
 def parse_positions(value: str) -> np.ndarray:
     """Positions (N, 3) m, world, from a JSON list ``[[x, y, z], ...]`` or a file.
 

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from skysim.errors import InvalidInput
+from skysim.inputs import MAX_COMMAND_CHARS, command_text
 from skysim.spawn import check_drone_count
+
+__all__ = ["MAX_COMMAND_CHARS", "MAX_WEB_DRONES", "command_text", "web_drone_count"]
 
 MAX_WEB_DRONES = 1000
 """Largest swarm the ground station streams (the core goes to 10,000)."""
-MAX_COMMAND_CHARS = 2000
-"""Longest command text accepted."""
 
 
 def web_drone_count(n: object) -> int:
@@ -19,11 +20,3 @@ def web_drone_count(n: object) -> int:
     return n
 
 
-def command_text(text: object) -> str:
-    """``text`` stripped, refused when empty or over `MAX_COMMAND_CHARS`."""
-    if not isinstance(text, str) or not text.strip():
-        raise InvalidInput("the command text is empty; try \"Form a circle of radius 2 m\"")
-    if len(text) > MAX_COMMAND_CHARS:
-        raise InvalidInput(f"the command is {len(text)} characters; the limit is "
-                           f"{MAX_COMMAND_CHARS}")
-    return text.strip()
