@@ -17,6 +17,7 @@ from scipy.sparse.csgraph import min_weight_full_bipartite_matching
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
 
+from skysim.formations.primitives import min_spacing
 from skysim.types import as_points
 
 DENSE_ASSIGNMENT_MAX = 2000
@@ -32,6 +33,22 @@ def set_altitude(positions: Any, z: float) -> np.ndarray:
     """Shift vertically so the mean altitude is ``z`` m; the shape is kept."""
     points = as_points(positions).copy()
     points[:, 2] += _finite(z, "altitude") - points[:, 2].mean()
+    return points
+
+
+def at_height(positions: Any, z: float) -> np.ndarray:
+    """Every drone straight up or down to ``z`` m (take-off, landing, "every drone to 3 m")."""
+    points = as_points(positions).copy()
+    points[:, 2] = _finite(z, "height")
+    return points
+
+
+def mirror(positions: Any, axes: str) -> np.ndarray:
+    """Reflected through the centroid along ``axes``: "y" left-right, "x" front-back, "xy"
+    each drone to the point opposite it (seen from above); heights kept."""
+    points = as_points(positions).copy()
+    index = {"x": [0], "y": [1], "xy": [0, 1]}[axes]
+    points[:, index] = 2.0 * points[:, index].mean(axis=0) - points[:, index]
     return points
 
 
@@ -155,10 +172,7 @@ def measure_formation(positions: np.ndarray, measure: str) -> float:
     if measure in ("diameter", "width"):
         return 2.0 * float(offsets.max())
     if measure == "spacing":
-        if len(points) < 2:
-            return 0.0
-        distances, _ = cKDTree(points).query(points, k=2)
-        return float(distances[:, 1].min())
+        return min_spacing(points) if len(points) > 1 else 0.0
     raise ValueError(f"unknown measure {measure!r}; valid: radius, diameter, width, spacing")
 
 

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from skysim.formations import min_spacing
+
 _UNITS = {"angle_deg": "°", "rows": "", "cols": "", "sides": "", "points": "", "tiers": "",
           "layers": "", "turns": "", "rings": ""}
 _AXIS_WORDS = (("forward", "back"), ("left", "right"), ("up", "down"))
@@ -130,10 +132,7 @@ def flight_summary(goals: np.ndarray) -> str:
     text = (f"{n} drone{'s' if n != 1 else ''} centred at ({centre[0]:.2f}, {centre[1]:.2f}, "
             f"{centre[2]:.2f}) m, {size[0]:.2f} × {size[1]:.2f} × {size[2]:.2f} m")
     if n > 1:
-        from scipy.spatial import cKDTree
-
-        distance, _ = cKDTree(goals).query(goals, k=2)
-        text += f", neighbours at least {float(distance[:, 1].min()):.2f} m apart"
+        text += f", neighbours at least {min_spacing(goals):.2f} m apart"
     return text
 
 

@@ -25,7 +25,7 @@ from skysim.formations import (
     translate,
 )
 from skysim.formations.layout import SPACING_TOLERANCE_M, FormationSpec
-from skysim.formations.transforms import measure_formation, ramp_heights
+from skysim.formations.transforms import at_height, measure_formation, mirror, ramp_heights
 from skysim.guard import check_goals
 from skysim.planners.base import PLANNERS, PlanContext
 from skysim.planners.offline.parser import ParseResult, parse
@@ -158,7 +158,7 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
     if spec.action == "altitude":
         if np.ptp(positions[:, 2]) <= FLAT_SPREAD_M or spec.axis == "each":  # every drone
             notes.append(f"every drone to {spec.altitude:g} m")
-            return np.column_stack([positions[:, :2], np.full(len(positions), spec.altitude)])
+            return at_height(positions, spec.altitude)
         notes.append(f"the formation's centre to {spec.altitude:g} m, its shape kept")
         return set_altitude(positions, spec.altitude)
     if spec.action == "rotate":
@@ -176,15 +176,10 @@ def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> n
         notes.append(f"heights spread from {spec.altitude:g} m to {spec.target:g} m, x and y "
                      "kept")
         return ramp_heights(positions, spec.altitude or 0.0, spec.target or 0.0)
-    if spec.action == "land":
-        return np.column_stack([positions[:, :2], np.zeros(len(positions))])
-    if spec.action == "takeoff":
-        return np.column_stack([positions[:, :2], np.full(len(positions), spec.altitude)])
+    if spec.action in ("land", "takeoff"):
+        return at_height(positions, 0.0 if spec.action == "land" else spec.altitude)
     if spec.action == "mirror":
-        axes = {"x": [0], "y": [1], "xy": [0, 1]}[spec.axis or "y"]
-        goals = positions.copy()
-        goals[:, axes] = 2.0 * centroid[axes] - positions[:, axes]
-        return goals
+        return mirror(positions, spec.axis or "y")
     return positions.copy()
 
 
