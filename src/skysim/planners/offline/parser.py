@@ -71,6 +71,11 @@ class ShapeMention:
     shape: str
     reference: bool
 
+    @property
+    def end(self) -> int:
+        """The token index just after the shape's words."""
+        return self.index + len(self.word.split())
+
 
 def parse_command(text: str) -> FormationSpec | RelativeSpec:
     """What ``text`` asks for; raises `CommandNotUnderstood` (see `parse`)."""
@@ -110,14 +115,11 @@ def _interpret(words: Scan) -> ParseResult:
     new = [m for m in mentions if not m.reference]
     action = find_action(words)
     if new or (mentions and action is None):
-        for mention in mentions:  # "turn the circle into a grid": the circle is the old one
-            if mention.reference and new and _names_current(words, mention.index):
-                words.use_span(mention.index, mention.index + len(mention.word.split()))
+        if new:  # "turn the circle into a grid": the circle is the one flying now
+            _use_current(words, [m for m in mentions if m.reference])
         return _shape_result(words, new or mentions)
     if action is not None:
-        for mention in mentions:  # "rotate the circle": the formation flying now
-            if _names_current(words, mention.index):
-                words.use_span(mention.index, mention.index + len(mention.word.split()))
+        _use_current(words, mentions)  # "rotate the circle": the formation flying now
         notes: list[str] = []
         return ParseResult(parse_relative(words, action, notes), tuple(notes))
     implied = _implied_shape(words)
@@ -167,6 +169,13 @@ def _is_reference(words: Scan, i: int) -> bool:
     return False
 
 
+def _use_current(words: Scan, mentions: list[ShapeMention]) -> None:
+    """Mark the mentions that name the formation flying now ("the circle") as used."""
+    for mention in mentions:
+        if _names_current(words, mention.index):
+            words.use_span(mention.index, mention.end)
+
+
 def _names_current(words: Scan, i: int) -> bool:
     """"the circle", "your current grid", "this whole formation": right before the shape."""
     j = i - 1
@@ -182,7 +191,7 @@ def _shape_result(words: Scan, mentions: list[ShapeMention]) -> ParseResult:
     chosen = ranked[0]
     _check_one_shape(words, mentions, chosen)
     for mention in mentions:
-        words.use_span(mention.index, mention.index + len(mention.word.split()))
+        words.use_span(mention.index, mention.end)
     words.use(*(i for i, t in enumerate(words.tokens) if t.text in _SHAPE_VERBS))
     for phrase in ("out of", "made of", "made up of", "consisting of", "lay out", "apex up",
                    "spread out into", "fan out into", "open up into", "open out into",
@@ -207,7 +216,7 @@ def _check_one_shape(words: Scan, mentions: list[ShapeMention], chosen: ShapeMen
     """A second shape may only describe the chosen one ("square pyramid", "ring formation",
     "line up in a grid"); "a circle and a line" is two formations and is refused."""
     for other in mentions:
-        end = other.index + len(other.word.split())
+        end = other.end
         label = f"{other.word} {words.word(end)}" in lx.PREFIX_ROLES  # "ring radius"
         if other.shape == chosen.shape or other.word in ("line up", "wall") or label:
             continue  # "a heart on a vertical wall": the wall is the plane
