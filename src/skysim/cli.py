@@ -15,7 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from skysim.cli_llm import add_llm_options, llm_config_from_args
-from skysim.config import MAX_DRONES, START_MODES, Config, load_config
+from skysim.config import MAX_DRONES, PLANNER_FALLBACKS, START_MODES, Config, load_config
 from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
 
 EXAMPLES = """examples:
@@ -84,7 +84,7 @@ def add_swarm_options(parser: argparse.ArgumentParser, out_required: bool = Fals
     parser.add_argument("--planner", metavar="NAME",
                         help="planner: offline|auto|gemini|openai|local (default: offline); "
                              "auto = offline, then --fallback for what it does not understand")
-    parser.add_argument("--fallback", choices=("gemini", "openai", "local"),
+    parser.add_argument("--fallback", choices=PLANNER_FALLBACKS,
                         help="with --planner auto: the LLM asked when the offline parser does "
                              "not understand a command ([planner] fallback)")
     parser.add_argument("--yes", action="store_true",

@@ -19,6 +19,8 @@ from skysim.quadrotor_params import QuadrotorParams
 MAX_DRONES = 10_000
 """Largest swarm SkySim accepts; anything above is refused with a clear error."""
 START_MODES = ("hover", "ground")
+PLANNER_FALLBACKS = ("gemini", "openai", "local")
+"""LLM planners that ``--planner auto`` may ask what the offline parser does not understand."""
 """``sim.start``: the spawn grid at hover height, or resting on the ground (z = 0)."""
 
 
@@ -138,9 +140,9 @@ class PlannerParams:
 
     def validate(self) -> None:
         _positive("planner.timeout_s", self.timeout_s)
-        if self.fallback not in ("", "gemini", "openai", "local"):
-            raise ConfigError(f"planner.fallback must be gemini, openai or local (or empty), "
-                              f"got {self.fallback!r}")
+        if self.fallback not in ("", *PLANNER_FALLBACKS):
+            raise ConfigError(f"planner.fallback must be {', '.join(PLANNER_FALLBACKS)} (or "
+                              f"empty), got {self.fallback!r}")
 
 
 @dataclass(frozen=True)

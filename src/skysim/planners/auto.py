@@ -21,8 +21,6 @@ from skysim.errors import CommandNotUnderstood, NotFlown
 from skysim.planners.base import PLANNERS, PlanContext, Planner
 from skysim.types import Plan, SwarmState
 
-FALLBACKS = ("gemini", "openai", "local")
-"""Planners that may answer what the offline parser refuses."""
 Confirm = Callable[[Plan], bool]
 
 
