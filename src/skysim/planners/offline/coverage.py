@@ -28,7 +28,7 @@ FILLER_WORDS = frozenset({
     "this", "that", "these", "those", "there", "here", "then", "which", "each", "every",
     "other", "some", "total", "overall", "command", "commanding", "order", "ordering",
     "instruct", "tell", "ask", "asking", "request", "requesting", "first", "ready",
-    "neighbours", "neighbors", "neighbour", "neighbor", "one", "another", "whoever",
+    "neighbours", "neighbors", "neighbour", "neighbor", "another", "whoever",
     "give", "thing", "things", "lot", "immediately", "capital", "air", "whose", "much",
     "gently", "carefully", "smoothly", "safely", "neighbouring", "neighboring", "adjacent",
     "consecutive", "successive", "inter", "our", "class", "watch", "search", "everything",
