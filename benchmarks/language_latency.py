@@ -19,6 +19,7 @@ import numpy as np
 from skysim.bench.language_cases import load_cases
 from skysim.bench.output import add_json_option, drone_counts, emit_report
 from skysim.errors import SkySimError
+from skysim.formations.primitives import min_spacing
 from skysim.planners.base import PlanContext
 from skysim.planners.offline import OfflinePlanner
 from skysim.spawn import spawn_grid
@@ -32,6 +33,7 @@ def time_commands(commands: list[str], n: int, repeats: int) -> np.ndarray:
     times = []
     for _ in range(repeats):
         for command in commands:
+            min_spacing.cache_clear()  # each plan pays in full, as a user's single command does
             started = time.perf_counter()
             with contextlib.suppress(SkySimError):
                 planner.plan(command, state, ctx)
@@ -58,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
         row["p50_ratio"] = row["p50_ms"] / base["p50_ms"]
         lines.append(f"| {row['drones']} | {row['plans']} | {row['p50_ms']:.2f} | "
                      f"{row['p99_ms']:.2f} | {row['max_ms']:.2f} | {row['p50_ratio']:.2f}× | "
-                     f"{'yes' if row['p99_ms'] < 10 else 'no'} |")
+                     f"{'yes' if row['max_ms'] < 10 else 'no'} |")
     emit_report({"commands": len(commands), "rows": rows}, "\n".join(lines), args.json)
     return 0
 

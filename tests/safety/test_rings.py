@@ -11,7 +11,7 @@ from scipy.spatial import cKDTree
 from scipy.spatial.distance import pdist
 
 from skysim.config import Config, Geofence
-from skysim.formations.transforms import opposite_permutation
+from skysim.formations.opposite import opposite_permutation
 from skysim.safety.cbf import CbfFilter
 from skysim.safety.lattice import build_lattice, fit_offset
 from skysim.safety.rings import (

@@ -6,7 +6,8 @@
 - ``layout``: ``build_formation(FormationSpec, n, geofence, r_min) -> Formation``, the
   sensible defaults (orientation, placement; sizes in ``sizing``) and the
   spacing/geofence warnings.
-- ``transforms``: relative commands (translate, rotate, scale, swap with the opposite drone).
+- ``transforms``: relative commands (translate, rotate, scale, mirror, heights).
+- ``opposite``: the drone directly opposite each drone (the swap's exact matching).
 """
 
 from skysim.formations.layout import (
@@ -17,10 +18,10 @@ from skysim.formations.layout import (
     build_formation,
     min_spacing,
 )
+from skysim.formations.opposite import opposite_permutation
 from skysim.formations.shapes import BASED_SHAPES, FLAT_SHAPES, SHAPE_ALIASES, SHAPES
 from skysim.formations.transforms import (
     converge,
-    opposite_permutation,
     rotate_about_vertical,
     scale_about_centre,
     set_altitude,

@@ -6,6 +6,7 @@ Errors are ``ValueError`` with a message meant for the user.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 
@@ -141,9 +142,19 @@ def even_on_curve(curve: Callable[[np.ndarray], np.ndarray], n: int,
 
 
 def min_spacing(points: np.ndarray) -> float:
-    """Smallest distance between two of ``points`` (n, 3) m; inf when n < 2 (KD-tree)."""
+    """Smallest distance between two of ``points`` (n, 3) m; inf when n < 2 (KD-tree).
+
+    Remembered for the last few point sets: one plan asks it of the same goals several times
+    (parser, warnings, read-back), 0.6 ms each at N = 1000."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
     if len(points) < 2:
         return math.inf
+    return _min_spacing(points.shape, points.tobytes())
+
+
+@functools.lru_cache(maxsize=16)
+def _min_spacing(shape: tuple[int, ...], data: bytes) -> float:
+    points = np.frombuffer(data, dtype=np.float64).reshape(shape)
     distances, _ = cKDTree(points).query(points, k=2)
     return float(distances[:, 1].min())
 
@@ -176,3 +187,6 @@ def flat(xy: np.ndarray) -> np.ndarray:
 def centre_box(points: np.ndarray) -> np.ndarray:
     """``points`` (n, 3) shifted so that their bounding box is centred on the origin."""
     return points - (points.min(axis=0) + points.max(axis=0)) / 2.0
+
+
+min_spacing.cache_clear = _min_spacing.cache_clear  # type: ignore[attr-defined]

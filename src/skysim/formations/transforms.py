@@ -1,8 +1,8 @@
 """Relative commands on the current swarm: pure functions from positions to goals.
 
 Every function takes ``positions`` (N, 3) m, world frame (X forward, Y left, Z up), and
-returns new goals (N, 3) m in the same drone order (row i is drone i's goal), except
-``opposite_permutation`` which returns a permutation to index them with.
+returns new goals (N, 3) m in the same drone order (row i is drone i's goal). The swap with
+the drone opposite is a matching, in ``opposite``.
 """
 
 from __future__ import annotations
@@ -11,17 +11,9 @@ import math
 from typing import Any
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
-from scipy.sparse import csr_array
-from scipy.sparse.csgraph import min_weight_full_bipartite_matching
-from scipy.spatial import cKDTree
-from scipy.spatial.distance import cdist
 
 from skysim.formations.primitives import min_spacing
 from skysim.types import as_points
-
-DENSE_ASSIGNMENT_MAX = 2000
-"""Above this many drones the opposite matching uses a sparse nearest-candidate graph."""
 
 
 def translate(positions: Any, offset: Any) -> np.ndarray:
@@ -81,58 +73,6 @@ def converge(positions: Any, point: Any) -> np.ndarray:
     """Every drone's goal is ``point`` (3,) m (the safety filter keeps them apart)."""
     points = as_points(positions)
     return np.tile(_vector(point, 3, "point"), (len(points), 1))
-
-
-def opposite_permutation(positions: Any) -> np.ndarray:
-    """(N,) int: ``perm[i]`` is the drone directly opposite drone i.
-
-    The permutation minimises sum_i |positions[perm[i]] - (2c - positions[i])|^2, c the
-    centroid: each drone is matched to the point reflection of itself through the centre.
-    For a centrally symmetric formation (even-N circle, full grid) this is the exact
-    involution. Swap goals are ``positions[perm]``. When every drone's nearest point to its
-    reflection is a different drone, that is optimal and found with a KD-tree; otherwise a
-    dense assignment is solved (N <= DENSE_ASSIGNMENT_MAX) or, above, a sparse one over
-    nearest candidates (optimal within them; seconds for a 10,000-drone random cloud).
-    """
-    points = as_points(positions)
-    n = len(points)
-    if n == 0:
-        return np.zeros(0, dtype=np.int64)
-    mirrored = 2.0 * points.mean(axis=0) - points
-    tree = cKDTree(points)
-    _, nearest = tree.query(mirrored, k=1)
-    # Each row's minimum is a lower bound on its share, so a bijection of minima is optimal.
-    if len(np.unique(nearest)) == n:
-        return nearest.astype(np.int64)
-    if n <= DENSE_ASSIGNMENT_MAX:
-        cost = cdist(mirrored, points, "sqeuclidean")  # 15x faster than broadcasting
-        return linear_sum_assignment(cost)[1].astype(np.int64)
-    return _sparse_opposite(points, mirrored, tree)
-
-
-def _sparse_opposite(points: np.ndarray, mirrored: np.ndarray, tree: cKDTree) -> np.ndarray:
-    """Optimal over the graph joining each drone to its k nearest reflections and each
-    reflection to its k nearest drones (k grows until a full matching exists)."""
-    n = len(points)
-    mirror_tree = cKDTree(mirrored)
-    k = 8
-    while True:
-        k = min(k, n)
-        _, near_drones = tree.query(mirrored, k=k)
-        _, near_mirrors = mirror_tree.query(points, k=k)
-        own = np.repeat(np.arange(n), k)
-        key = np.unique(np.concatenate([own * n + near_drones.ravel(),
-                                        near_mirrors.ravel() * n + own]))
-        rows, cols = key // n, key % n
-        # +1 keeps zero-cost edges explicit; it adds n to every full matching alike.
-        cost = ((mirrored[rows] - points[cols]) ** 2).sum(axis=1) + 1.0
-        try:
-            graph = csr_array((cost, (rows, cols)), shape=(n, n))
-            return min_weight_full_bipartite_matching(graph)[1].astype(np.int64)
-        except ValueError:
-            if k == n:
-                raise
-            k *= 4
 
 
 def _pivot(points: np.ndarray, centre: Any) -> np.ndarray:
