@@ -42,6 +42,9 @@ class Ros2Backend:
     """
 
     name = "ros2"
+    wall_paced = True
+    """`step` waits out the control period on the wall clock: the loop around it must never
+    block on anything longer than a tick (see `Session`)."""
 
     def __init__(self, config: Config | None = None, *,
                  link_factory: Callable[[Sequence[str]], Any] | None = None,
