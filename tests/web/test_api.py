@@ -79,7 +79,8 @@ def test_settings_change_live_and_bad_values_are_422(client):
 
 def test_pattern_stop_reset(client):
     drawn = client.post("/api/pattern", json={"points": [[0, 0, 2], [6, 0, 2], [0, 6, 3]]})
-    assert drawn.status_code == 202 and drawn.json()["status"] == "flying"
+    assert drawn.status_code == 202 and drawn.json()["status"] in ("planning", "flying")
+    wait_for(client, drawn.json()["id"], {"flying"})  # assigned off the loop
     stopped = client.post("/api/stop").json()
     assert stopped["status"] == "held"
     assert client.get(f"/api/commands/{drawn.json()['id']}").json()["status"] == "stopped"
@@ -87,7 +88,7 @@ def test_pattern_stop_reset(client):
     assert client.post("/api/pattern", json={"points": [[0, 0, 2]]}).status_code == 422
     assert client.post("/api/pattern", json={"points": [[0, 0]]}).status_code == 422
     outside = client.post("/api/pattern", json={"points": [[0, 0, 2], [0, 30, 2]]}).json()
-    assert outside["status"] == "rejected"
+    assert wait_for(client, outside["id"], {"rejected", "flying"})["status"] == "rejected"
 
 
 @pytest.mark.parametrize("body", ['{"text": ""}', '{"text": 5}', "not json", "[]",

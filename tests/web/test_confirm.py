@@ -34,6 +34,8 @@ def test_a_fallback_plan_waits_for_a_yes_while_the_loop_ticks_then_flies(gated):
     assert gated.session.time_s > t + 1.9  # the loop keeps ticking
     assert np.array_equal(gated.session.goals, start)  # ... on the last goals
     gated.confirm(record.id, True)
+    assert record.status == "planning"  # guard and assignment run off the loop
+    step_until(gated, lambda: record.status != "planning")
     assert record.status == "flying"
     step_until(gated, lambda: record.done)
     assert record.status == "converged"
@@ -100,7 +102,8 @@ def test_the_api_confirms_and_refuses_bad_answers():
             assert client.post("/api/confirm", json=bad).status_code == 422, bad
         assert client.post("/api/confirm", json={"id": 999, "fly": True}).status_code == 404
         flown = client.post("/api/confirm", json={"id": sent["id"], "fly": True})
-        assert flown.status_code == 200 and flown.json()["status"] == "flying"
+        assert flown.status_code == 200 and flown.json()["status"] == "planning"
+        _wait(client, sent["id"], "flying")
         again = client.post("/api/confirm", json={"id": sent["id"], "fly": False})
         assert again.status_code == 409 and "not awaiting" in again.json()["error"]
         steps = client.post("/api/command", json={"text": "move 1 m up, then move 1 m down"})

@@ -1,9 +1,12 @@
 """The one stateful shell: a live swarm that takes commands and flies them at 20 Hz.
 
-Each command goes text -> planner (off the loop) -> guard -> assignment -> goals; every tick
+Each command goes text -> planner -> guard -> assignment -> goals, all off the loop (a
+planning thread); every tick
 the safety filter turns (state, goals) into bounded velocities and the backend integrates
 them. While a plan is pending, or after one fails or is rejected, the swarm holds its last
-goals. Time is simulated (as fast as the machine allows) unless ``realtime`` is set.
+goals. Time is simulated (as fast as the machine allows) unless ``realtime`` is set or the
+backend paces the wall clock (ROS 2): then the loop ticks every period while a command is
+being planned, and new goals are swapped in between two ticks.
 """
 
 from __future__ import annotations
@@ -147,9 +150,7 @@ class Session:
         start = self.time_s
         self.emit("command", text, command=text)
         try:
-            plan = self._await_plan(text)
-            goals = check_goals(plan.goals, self.n, self.config.geofence,
-                                landing=plan.landing)
+            plan, goals = self._await_plan(text)
         except SkySimError as error:
             kind = "plan_rejected" if isinstance(error, PlanRejected) else "plan_failed"
             outcome = "rejected" if kind == "plan_rejected" else "failed"
@@ -158,8 +159,6 @@ class Session:
             self.tick()  # the hold is recorded, so the log shows the refusal
             return self._finish(CommandOutcome(text, outcome, plan, str(error), start,
                                                self.time_s))
-        if not plan.ordered:
-            goals = assigned_goals(self.state.positions, goals)
         self.goals = goals
         self.emit("plan_applied", f"{plan.planner}: {text}", command=text,
                   planner=plan.planner, latency_s=plan.latency_s,
@@ -171,19 +170,35 @@ class Session:
         """Run (command, time limit) steps one after another."""
         return [self.command(text, limit) for text, limit in steps]
 
-    def _await_plan(self, text: str) -> Plan:
+    @property
+    def paced(self) -> bool:
+        """True when ticks follow the wall clock (``realtime``, or a backend such as ROS 2
+        that waits out each period): then the loop never waits on a plan."""
+        return self.realtime or bool(getattr(self.backend, "wall_paced", False))
+
+    def prepare_goals(self, plan: Plan) -> np.ndarray:
+        """``plan``'s goals ready to fly: through the guard, then assigned to the drones
+        where they are now, (N, 3) m in drone order. Raises `PlanRejected`. Thread-safe (it
+        reads one state snapshot), so it runs in the planning thread."""
+        goals = check_goals(plan.goals, self.n, self.config.geofence, landing=plan.landing)
+        return goals if plan.ordered else assigned_goals(self.state.positions, goals)
+
+    def _await_plan(self, text: str) -> tuple[Plan, np.ndarray]:
         pending = submit_plan(self.planner, text, self.state, self.ctx,
-                              self.config.planner.timeout_s)
-        dt = self.config.sim.dt
-        # In simulated time a plan ready within the grace window costs no tick, so runs are
-        # deterministic even on a loaded machine; a slower planner is paced to the wall
-        # clock, its latency showing up as simulated hold time. Realtime never waits.
-        grace = 0.0 if self.realtime else PLAN_GRACE_S
-        pending.wait(grace)
-        while (plan := pending.poll()) is None:
-            if not pending.wait(dt):
+                              self.config.planner.timeout_s, prepare=self.prepare_goals)
+        if self.paced:  # the wall clock rules: fly the last goals every tick meanwhile
+            while (plan := pending.poll()) is None:
                 self.tick()
-        return plan
+        else:
+            # In simulated time a plan ready within the grace window costs no tick, so runs
+            # are deterministic even on a loaded machine; a slower planner is paced to the
+            # wall clock, its latency showing up as simulated hold time.
+            pending.wait(PLAN_GRACE_S)
+            while (plan := pending.poll()) is None:
+                if not pending.wait(self.config.sim.dt):
+                    self.tick()
+        assert pending.goals is not None  # a finished plan was prepared
+        return plan, pending.goals
 
     def _fly(self, text: str, plan: Plan, start: float, limit: float) -> CommandOutcome:
         sim = self.config.sim

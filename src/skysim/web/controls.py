@@ -31,15 +31,21 @@ _ORDER = ("backend", "drones", "model", "planner", "filter", "time_scale", "paus
 def apply_settings(live: LiveSession, changes: dict[str, Any]) -> dict[str, Any]:
     """Apply ``changes`` (keys of `settings`; None = unchanged) in a safe order; return the
     new settings. A bad value raises `InvalidInput` (or `BackendUnavailable`) and leaves
-    the settings before it applied."""
+    the settings before it applied. A new planner (a local model loads for seconds) is
+    built before the lock is taken, so the loop keeps ticking meanwhile."""
     unknown = set(changes) - set(_ORDER)
     if unknown:
         raise InvalidInput(f"unknown setting(s) {sorted(unknown)}; valid: {', '.join(_ORDER)}")
+    planner = _new_planner(live.config, changes.get("model"), changes.get("planner"))
     with live.lock:
         for key in _ORDER:
             value = changes.get(key)
-            if value is not None:
+            if value is not None and key not in ("model", "planner"):
                 _SETTERS[key](live, value)
+            if key == "planner" and planner is not None:
+                built, live.session.planner = planner
+                live.config = live.session.config = replace(
+                    live.config, planner=built.planner, llm=built.llm)
         return settings(live)
 
 
@@ -77,7 +83,8 @@ def frame(live: LiveSession, goals_seen: int = -1, log_seen: int = -1) -> dict[s
             "type": "state", "t": round(s.time_s, 3), "n": s.n, "episode": live.episode,
             "status": live.status, "filter": live.config.filter,
             "positions": np.round(s.state.positions, 3).tolist(),
-            "stats": live.stats, "goals_version": live.goals_version,
+            "stats": live.stats, "health": live.health.to_dict(),
+            "goals_version": live.goals_version,
             "log_version": live.log.version,
         }
         if goals_seen != live.goals_version:
@@ -87,24 +94,20 @@ def frame(live: LiveSession, goals_seen: int = -1, log_seen: int = -1) -> dict[s
         return out
 
 
-def _set_planner(live: LiveSession, name: object) -> None:
-    name = _name(name, "planner")
-    config = replace(live.config, planner=replace(live.config.planner, name=name))
-    planner = PLANNERS.create(name, config)
-    live.config = live.session.config = config
-    live.session.planner = planner
-
-
-def _set_model(live: LiveSession, model: object) -> None:
-    """The LLM planners' model name ("" = the provider's default); rebuilds the planner."""
-    if _model(live.config) is None:
-        raise InvalidInput("the planners here take no model setting")
-    if not isinstance(model, str) or len(model) > 100:
-        raise InvalidInput("model must be a name of at most 100 characters")
-    config = replace(live.config, llm=replace(live.config.llm, model=model))
-    planner = PLANNERS.create(config.planner.name, config)
-    live.config = live.session.config = config
-    live.session.planner = planner
+def _new_planner(config: Any, model: object, name: object) -> tuple[Any, Any] | None:
+    """(config, planner) with the ``model`` and planner ``name`` changes (None: unchanged)
+    built; None when neither changes."""
+    if model is None and name is None:
+        return None
+    if model is not None:
+        if _model(config) is None:
+            raise InvalidInput("the planners here take no model setting")
+        if not isinstance(model, str) or len(model) > 100:
+            raise InvalidInput("model must be a name of at most 100 characters")
+        config = replace(config, llm=replace(config.llm, model=model))
+    if name is not None:
+        config = replace(config, planner=replace(config.planner, name=_name(name, "planner")))
+    return config, PLANNERS.create(config.planner.name, config)
 
 
 def _set_filter(live: LiveSession, name: object) -> None:
@@ -177,6 +180,5 @@ def _name(value: object, what: str) -> str:
     return value
 
 
-_SETTERS = {"backend": _set_backend, "drones": _set_drones, "planner": _set_planner,
-            "model": _set_model, "filter": _set_filter, "time_scale": _set_time_scale,
-            "paused": _set_paused}
+_SETTERS = {"backend": _set_backend, "drones": _set_drones, "filter": _set_filter,
+            "time_scale": _set_time_scale, "paused": _set_paused}

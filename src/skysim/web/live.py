@@ -18,17 +18,16 @@ import time
 
 import numpy as np
 
-from skysim.assignment import assigned_goals
 from skysim.config import Config
 from skysim.control.session import Session
-from skysim.control.worker import PendingPlan, submit_plan
+from skysim.control.worker import PendingPlan, submit_plan, submit_prepared
 from skysim.errors import PlanRejected, SkySimError
-from skysim.guard import check_goals
 from skysim.planners.base import Planner
 from skysim.telemetry.recorder import MemoryRecorder
 from skysim.types import Plan
 from skysim.web.confirm import CONFIRM_TIMEOUT_S, AwaitingConfirmation, ConfirmationGate, Parked
 from skysim.web.flight import Flight, tick_stats
+from skysim.web.health import LoopHealth
 from skysim.web.history import CommandLog, CommandRecord
 from skysim.web.limits import command_text, web_drone_count
 from skysim.web.pattern import pattern_plan
@@ -57,6 +56,7 @@ class LiveSession:
         self._stats: dict[str, float | None] = {}
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
+        self.health = LoopHealth()
         self.session = self._new_session(web_drone_count(n), positions, planner)
 
     # -- the loop -------------------------------------------------------------------------
@@ -89,10 +89,23 @@ class LiveSession:
     def _run(self) -> None:
         deadline = time.perf_counter()
         while not self._stop.is_set():
-            self.step()
+            self._guarded_step()
             period = self.config.sim.dt / max(self.time_scale, 1e-3)
             deadline = max(deadline + period, time.perf_counter() - period)
             self._stop.wait(max(0.0, deadline - time.perf_counter()))
+
+    def _guarded_step(self) -> None:
+        """`step`, surviving its failure: the error is logged (event "tick_failed", once per
+        distinct error), the swarm holds where it is, the loop goes on, `health` says so."""
+        try:
+            self.step()
+        except Exception as error:  # the loop must outlive any bug below it
+            with self.lock:
+                self.health.failed(f"{type(error).__name__}: {error}", self.session)
+                self._end_flight("failed", f"not flown: tick failed ({error}) · holding")
+                self._set_goals(self.session.state.positions.copy())
+        else:
+            self.health.ticked()
 
     # -- commands ---------------------------------------------------------------------------
     def command(self, text: str) -> CommandRecord:
@@ -104,7 +117,8 @@ class LiveSession:
             self._supersede_pending("a newer command was sent")
             s = self.session
             self._pending = (record, submit_plan(self.gate.wrap(s.planner), text, s.state,
-                                                 s.ctx, self.config.planner.timeout_s))
+                                                 s.ctx, self.config.planner.timeout_s,
+                                                 prepare=self._prepare))
             return record
 
     def confirm(self, command_id: int, fly: bool) -> CommandRecord:
@@ -114,7 +128,10 @@ class LiveSession:
             if fly:
                 self.session.emit("confirmed", f"confirmed: {parked.record.text}",
                                   command=parked.record.text, planner=parked.plan.planner)
-                self._apply(parked.record, parked.plan)
+                self._supersede_pending("a plan was confirmed")
+                parked.record.finish("planning", "confirmed: assigning the drones to the goals")
+                self._pending = (parked.record, self._prepared(parked.plan))
+                self.log.touch()
             else:
                 self._cancel(f"cancelled: {parked.plan.planner}'s plan was not confirmed",
                              parked=parked)
@@ -127,7 +144,7 @@ class LiveSession:
             record = self._add(plan.command, "canvas")
             self.session.emit("command", plan.command, command=plan.command)
             self._supersede_pending("a drawn pattern was sent")
-            self._apply(record, plan)
+            self._pending = (record, self._prepared(plan))
             return record
 
     def stop_all(self) -> CommandRecord:
@@ -161,17 +178,14 @@ class LiveSession:
             return
         if plan is not None:
             self._pending = None
-            self._apply(record, plan)
+            assert pending.goals is not None  # a finished plan was prepared
+            self._apply(record, plan, pending.goals)
 
-    def _apply(self, record: CommandRecord, plan: Plan) -> None:
+    def _apply(self, record: CommandRecord, plan: Plan, goals: np.ndarray) -> None:
+        """Fly ``plan`` (its first step, if several) to ``goals`` (N, 3) m, prepared."""
         record.take_plan(plan)
         several = len(plan.steps) > 1
         first = first_step(plan) if several else plan
-        try:
-            goals = self._guarded(first)
-        except PlanRejected as error:
-            self._refuse(record, error)
-            return
         self._end_flight("superseded", "superseded by a newer command")
         s = self.session
         self._fly(record, first, goals)
@@ -183,11 +197,14 @@ class LiveSession:
                       else f"flying {s.n} drones to the new goals")
         self.log.touch()
 
-    def _guarded(self, plan: Plan) -> np.ndarray:
-        """``plan``'s goals through the guard, assigned to drones: (N, 3) m in drone order."""
-        s = self.session
-        goals = check_goals(plan.goals, s.n, self.config.geofence, landing=plan.landing)
-        return goals if plan.ordered else assigned_goals(s.state.positions, goals)
+    def _prepare(self, plan: Plan) -> np.ndarray:
+        """In the planning thread: the goals (N, 3) m of ``plan``'s first step (of the plan
+        itself if it has one step) through the guard and the assignment."""
+        return self.session.prepare_goals(first_step(plan) if len(plan.steps) > 1 else plan)
+
+    def _prepared(self, plan: Plan) -> PendingPlan:
+        """``plan``, in hand already, prepared off the loop (guard and assignment)."""
+        return submit_prepared(plan, self._prepare, self.config.planner.timeout_s)
 
     def _fly(self, record: CommandRecord, plan: Plan, goals: np.ndarray) -> None:
         """Make ``goals`` (N, 3) m current and log "plan_applied" (one segment per step)."""
@@ -245,7 +262,7 @@ class LiveSession:
             return
         if flight.more_steps and flight.steps is not None:
             flight.steps.advance(flight.record, verdict[0], s.state, s.ctx,
-                                 self.config.planner.timeout_s)
+                                 self.config.planner.timeout_s, self.session.prepare_goals)
             self.log.touch()
         else:
             self._end_flight(*flight.final(verdict, s.time_s))
@@ -260,7 +277,8 @@ class LiveSession:
             plan = steps.pending.poll()
             if plan is None:
                 return
-            goals = self._guarded(plan)
+            goals = steps.pending.goals
+            assert goals is not None  # a finished plan was prepared
         except SkySimError as error:
             status, message, reason = steps.failed(flight.record, error)
             kind = "plan_rejected" if status == "rejected" else "plan_failed"

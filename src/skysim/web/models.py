@@ -101,4 +101,6 @@ class StateOut(BaseModel):
     positions: list[list[float]]
     goals: list[list[float]] = []
     stats: dict[str, Any]
+    health: dict[str, Any] = Field(default_factory=dict, description="ok, failed_ticks, "
+                                   "last_error, since_last_tick_s: the 20 Hz loop's health")
     log: list[CommandInfo] = []

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from skysim.control.worker import PendingPlan, submit_plan
+from skysim.control.worker import PendingPlan, Prepare, submit_plan
 from skysim.errors import PlanRejected, SkySimError
 from skysim.planners.auto import AutoPlanner
 from skysim.planners.base import PlanContext, Planner
@@ -61,13 +61,14 @@ class StepRun:
                    now_s)
 
     def advance(self, record: CommandRecord, outcome: str, state: SwarmState,
-                ctx: PlanContext, timeout_s: float) -> None:
-        """Close the current step with ``outcome``; plan the next one from ``state``."""
+                ctx: PlanContext, timeout_s: float, prepare: Prepare | None = None) -> None:
+        """Close the current step with ``outcome``; plan the next one from ``state`` (and
+        ``prepare`` its goals, both off the loop)."""
         record.mark_step(self.index, outcome)
         self.index += 1
         record.step = self.index
         record.mark_step(self.index, "planning")
-        self.pending = submit_plan(self.planner, self.text, state, ctx, timeout_s)
+        self.pending = submit_plan(self.planner, self.text, state, ctx, timeout_s, prepare)
         record.message = f"{self.label()} (planning from where the drones are)"
 
     def started(self, record: CommandRecord, plan: Plan, now_s: float) -> None:
