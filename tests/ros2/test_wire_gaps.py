@@ -1,0 +1,80 @@
+"""The bridge never goes quiet on the wire: a peer process listening to a drone's cmd_vel
+sees a message every tick while a 2 s LLM plans and the goals of 100 drones are guarded
+and assigned. Gaps are wall-clock, measured in the
+listener's process, from the bridge's first command to its last."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "planners"))
+from llm_wire import Reply, WireServer  # noqa: E402
+from test_ros2_bridge import _skysim, _wait_for_line, dds_env  # noqa: E402, F401
+
+TICK_S = 0.05
+LISTENER = Path(__file__).with_name("cmd_vel_listener.py")
+GRID_PROGRAM = ('{"kind": "shape", "shape": "grid", "params": {"rows": 10, "cols": 10, '
+                '"spacing": 1.0}, "altitude": 2.0}')
+LOADED = 3.0
+"""Largest gap allowed, in ticks, on a loaded 2-core machine (the issue's bound)."""
+
+
+def fly_and_listen(env: dict, n: int, bridge_args: list[str], command: str,
+                   out: Path) -> tuple[np.ndarray, list[dict]]:
+    """Stand-in, listener and bridge as three processes; ``command`` is sent on the topic
+    once the bridge has flown (held) for a second. The listener's gaps (s) over the whole
+    time the bridge published, and the bridge's events."""
+    times = out / "times.json"
+    standin = _skysim("ros2", "standin", "--drones", str(n), "--duration", "200", env=env)
+    listener = subprocess.Popen([sys.executable, str(LISTENER), "--out", str(times)],
+                                env=env, stderr=subprocess.PIPE, text=True)
+    bridge = None
+    try:
+        _wait_for_line(listener, "listening")
+        bridge = _skysim("ros2", "bridge", "--drones", str(n), "--out", str(out / "run"),
+                         *bridge_args, env=env)
+        _wait_for_line(bridge, "bridge up")
+        time.sleep(1.0)
+        sender = subprocess.run([sys.executable, "-m", "skysim", "ros2", "send", command],
+                                env=env, capture_output=True, text=True, timeout=60)
+        assert sender.returncode == 0, sender.stderr
+        _wait_for_line(bridge, "converged", stream="stdout", limit_s=120)
+        bridge.terminate()
+        bridge.communicate(timeout=60)
+        listener.terminate()
+        listener.communicate(timeout=30)
+    finally:
+        for process in (bridge, standin, listener):
+            if process is not None and process.poll() is None:
+                process.kill()
+            if process is not None:
+                process.communicate(timeout=30)
+    stamps = np.array(json.loads(times.read_text()))
+    assert len(stamps) > 40, f"only {len(stamps)} cmd_vel messages seen"
+    gaps = np.diff(stamps)
+    print(f"N = {n}: {len(stamps)} cmd_vel messages, gaps p50 {np.median(gaps) * 1e3:.0f} "
+          f"ms, p99 {np.percentile(gaps, 99) * 1e3:.0f} ms, max {gaps.max() * 1e3:.0f} ms")
+    return gaps, json.loads((out / "run" / "events.json").read_text())
+
+
+def test_no_gap_while_a_two_second_llm_plans_100_drones(dds_env, tmp_path):  # noqa: F811
+    server = WireServer().start()
+    server.script(Reply(GRID_PROGRAM, delay_s=2.0))
+    try:
+        env = dict(dds_env, OPENAI_API_KEY="sk-test-not-a-real-key")
+        gaps, events = fly_and_listen(
+            env, 100, ["--planner", "openai", "--llm-base-url", server.url + "/v1"],
+            "spread into a 10 by 10 grid at 2 m", tmp_path)
+    finally:
+        server.stop()
+    assert len(server.requests) == 1
+    applied = next(e for e in events if e["kind"] == "plan_applied")
+    assert applied["data"]["latency_s"] >= 2.0  # the slow answer was waited for ...
+    assert gaps.max() < LOADED * TICK_S, f"max gap {gaps.max() * 1e3:.0f} ms"  # ... flying
+
