@@ -47,7 +47,8 @@ HEARTBEAT_SIM_S = 10.0
 class CommandOutcome:
     """What became of one command.
 
-    outcome: "converged", "stalled", "time_limit" (flown), or "rejected", "failed" (held).
+    outcome: "converged", "stalled", "time_limit", "superseded" (flown: a newer command
+    arrived while flying), or "rejected", "failed" (held).
     """
 
     command: str
@@ -61,7 +62,7 @@ class CommandOutcome:
     @property
     def flown(self) -> bool:
         """True if the plan's goals were flown."""
-        return self.outcome in ("converged", "stalled", "time_limit")
+        return self.outcome in ("converged", "stalled", "time_limit", "superseded")
 
 
 def load_components(config: Config) -> tuple[Planner, SafetyFilter, Backend]:
@@ -97,6 +98,9 @@ class Session:
         self._events: list[Event] = []
         self._traffic: str | None = None
         self._next_deadline = time.perf_counter()
+        self.interrupted: Callable[[], bool] = lambda: False
+        """Polled every tick while a command flies: True ends it as "superseded" (the ROS 2
+        bridge sets it to "a newer command is waiting")."""
 
     @property
     def time_s(self) -> float:
@@ -208,6 +212,10 @@ class Session:
         for count in itertools.count(1):
             if self.time_s - applied >= limit:
                 break
+            if self.interrupted():
+                reason = "superseded by a newer command"
+                self.emit("superseded", reason, reason=reason)
+                return CommandOutcome(text, "superseded", plan, reason, start, self.time_s)
             self.tick()
             error = np.linalg.norm(self.state.positions - self.goals, axis=1)
             if count % every == 0 and time.perf_counter() - began > HEARTBEAT_WALL_S:

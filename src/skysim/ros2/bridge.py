@@ -74,6 +74,7 @@ class Bridge:
         safe = self.session.safety if self.use_apf else FILTERS.create("apf", config)
         self._filters = {True: safe, False: FILTERS.create("none", config)}
         self.backend.hooks.append(self._poll)
+        self.session.interrupted = lambda: bool(self.queue)  # a newer command flies at once
 
     def _poll(self, backend: Ros2Backend) -> None:
         """After every step: queue new commands, apply a new ``use_apf``."""
@@ -91,7 +92,8 @@ class Bridge:
     def serve(self, commands: Iterable[str] = (), *, once: bool = False,
               should_stop: Callable[[], bool] = lambda: False) -> list[CommandOutcome]:
         """Fly ``commands``, then those that arrive on the command topic, holding the last
-        goals at 20 Hz in between; with ``once`` return when ``commands`` are done."""
+        goals at 20 Hz in between; a command that arrives while another flies supersedes it
+        at the next tick. With ``once`` return when ``commands`` are done."""
         self.queue.extend(commands)
         while not should_stop():
             if self.queue:
