@@ -24,6 +24,10 @@ EXAMPLES = """examples:
   skysim run --scenario scenarios/swap.toml --drones 10 --out runs/swap
   skysim experiment paper --out runs/paper
   skysim bench control --drones 30,300,1000 --json bench.json
+  skysim ros2 bridge --drones 3 --cmd-vel-frame body --out runs/dds
+
+config: --config FILE.toml, sections [planner] [llm] [apf] [geofence] [sim] [cbf]
+  [quadrotor] [ros2] (cmd_vel_frame, odom_twist_frame, odom_stale_s); see docs/config.md
 """
 
 

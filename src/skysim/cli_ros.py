@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 from skysim.cli import add_swarm_options, config_from_args, print_json
 from skysim.errors import InvalidInput
+from skysim.ros2.params import FRAMES
 
 if TYPE_CHECKING:
     from skysim.config import Config
@@ -59,7 +60,9 @@ def add_ros2(commands: argparse._SubParsersAction) -> None:
         "ros2", help="the ROS 2 bridge over DDS (no ROS install needed)",
         description="SkySim on the paper's ROS 2 topics, spoken over Cyclone DDS: bridge "
                     "(planner + swarm controller), standin (a Gazebo stand-in), send (publish "
-                    "a command), use-apf (switch the filter). See docs/ros2.md.")
+                    "a command), use-apf (switch the filter). Config section [ros2]: "
+                    "cmd_vel_frame (body | world), odom_twist_frame, odom_stale_s. See "
+                    "docs/ros2.md and docs/config.md.")
     sub = parser.add_subparsers(title="ros2 commands", metavar="WHAT",
                                 parser_class=type(parser))
     bridge = sub.add_parser("bridge", help="fly commands from /skysim/user_command")
@@ -71,6 +74,12 @@ def add_ros2(commands: argparse._SubParsersAction) -> None:
     bridge.add_argument("--once", action="store_true", help="exit after the --command texts")
     bridge.add_argument("--odom-timeout", type=float, default=10.0, metavar="S",
                         help="wait this long for every drone's odometry (default 10 s)")
+    bridge.add_argument("--cmd-vel-frame", choices=FRAMES,
+                        help="frame of the published cmd_vel: body (turned by each drone's "
+                             "yaw; default) or world ([ros2] cmd_vel_frame)")
+    bridge.add_argument("--odom-stale", type=float, metavar="S",
+                        help="odometry older than this is stale: that drone is stopped and "
+                             "given a wider berth (default 0.5 s, [ros2] odom_stale_s)")
     bridge.add_argument("--out", metavar="DIR", help="write the run report and recording here")
     bridge.add_argument("--json", action="store_true", help="print metrics.json at the end")
     bridge.set_defaults(handler=handle_bridge)
@@ -81,6 +90,12 @@ def add_ros2(commands: argparse._SubParsersAction) -> None:
     standin.add_argument("--rate", type=float, default=50.0, help="physics rate, Hz")
     standin.add_argument("--lag", type=float, default=0.0, help="velocity lag, s")
     standin.add_argument("--duration", type=float, metavar="S", help="stop after S seconds")
+    standin.add_argument("--yaw", metavar="DEG[,DEG...]", default="0",
+                         help="each drone's fixed heading, degrees (one for all, or one per "
+                              "drone; default 0)")
+    standin.add_argument("--cmd-vel-frame", choices=FRAMES, default="body",
+                         help="frame the drones read cmd_vel in: body (turned by their yaw, "
+                              "as Gazebo and the Crazyflie; default) or world")
     standin.set_defaults(handler=handle_standin)
     send = sub.add_parser("send", help="publish one command on /skysim/user_command")
     send.add_argument("text", metavar="TEXT")
@@ -115,7 +130,7 @@ def handle_bridge(args: argparse.Namespace) -> int:
     from skysim.ros2.standin import interrupt_on_sigterm
     from skysim.telemetry.mcap_recorder import RunRecording
 
-    config = config_from_args(args)
+    config = _ros2_config(config_from_args(args), args)
     n = args.drones or DEFAULT_DRONES
     names = _names(args, n)
     out = Path(args.out) if args.out else None
@@ -139,6 +154,16 @@ def handle_bridge(args: argparse.Namespace) -> int:
     if out is not None:
         _write_bridge_report(out, bridge, config, args.json)
     return 0 if outcomes and all(o.outcome == "converged" for o in outcomes) else 5
+
+
+def _ros2_config(config: Config, args: argparse.Namespace) -> Config:
+    """``config`` with the bridge's --cmd-vel-frame and --odom-stale applied (validated)."""
+    from dataclasses import replace
+
+    updates = {key: value for key, value in (("cmd_vel_frame", args.cmd_vel_frame),
+                                             ("odom_stale_s", args.odom_stale))
+               if value is not None}
+    return replace(config, ros2=replace(config.ros2, **updates)).validate() if updates else config
 
 
 def _write_bridge_report(out: Path, bridge: Bridge, config: Config, as_json: bool) -> None:
@@ -167,16 +192,31 @@ def handle_standin(args: argparse.Namespace) -> int:
     if len(start) != args.drones:
         raise InvalidInput(f"--positions holds {len(start)} drones but --drones is "
                            f"{args.drones}")
+    yaw = _yaw_rad(args.yaw, args.drones)
     link = DdsDroneLink(_names(args, args.drones), args.domain)
     print(f"standin up: {args.drones} drones at {args.rate:g} Hz", file=sys.stderr, flush=True)
     try:
         run_standin(link, start, rate_hz=args.rate, velocity_lag_s=args.lag,
-                    duration_s=args.duration, should_stop=stop_on_sigterm())
+                    duration_s=args.duration, should_stop=stop_on_sigterm(), yaw_rad=yaw,
+                    cmd_vel_frame=args.cmd_vel_frame)
     except KeyboardInterrupt:
         pass
     finally:
         link.close()
     return 0
+
+
+def _yaw_rad(text: str, n: int) -> list[float]:
+    """``--yaw DEG[,DEG...]`` as n headings, rad; a wrong count or word is InvalidInput."""
+    import math
+
+    try:
+        degrees = [float(part) for part in text.split(",")]
+    except ValueError:
+        raise InvalidInput(f"--yaw must be degrees, e.g. 90 or 0,90,180; got {text!r}") from None
+    if len(degrees) not in (1, n) or not all(map(math.isfinite, degrees)):
+        raise InvalidInput(f"--yaw needs one finite heading or {n} (one per drone), got {text!r}")
+    return [math.radians(d) for d in (degrees * n if len(degrees) == 1 else degrees)]
 
 
 def _publish_once(topic: str, make: str, value: object, domain: int | None) -> int:

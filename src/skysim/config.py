@@ -15,6 +15,7 @@ from skysim.cbf_params import CbfParams
 from skysim.errors import ConfigError
 from skysim.llm_params import LlmParams
 from skysim.quadrotor_params import QuadrotorParams
+from skysim.ros2.params import Ros2Params
 
 MAX_DRONES = 10_000
 """Largest swarm SkySim accepts; anything above is refused with a clear error."""
@@ -156,6 +157,7 @@ class Config:
     llm: LlmParams = field(default_factory=LlmParams)
     cbf: CbfParams = field(default_factory=CbfParams)
     quadrotor: QuadrotorParams = field(default_factory=QuadrotorParams)
+    ros2: Ros2Params = field(default_factory=Ros2Params)
     filter: str = "apf"
     backend: str = "kinematic"
     seed: int = 0
@@ -163,13 +165,14 @@ class Config:
     def validate(self) -> Config:
         """Check every section; return self so calls chain."""
         for section in (self.geofence, self.apf, self.sim, self.planner, self.llm, self.cbf,
-                        self.quadrotor):
+                        self.quadrotor, self.ros2):
             section.validate()
         return self
 
 
 _SECTIONS = {"geofence": Geofence, "apf": ApfParams, "sim": SimParams, "planner": PlannerParams,
-             "llm": LlmParams, "cbf": CbfParams, "quadrotor": QuadrotorParams}
+             "llm": LlmParams, "cbf": CbfParams, "quadrotor": QuadrotorParams,
+             "ros2": Ros2Params}
 
 
 def config_from_dict(data: dict[str, Any], base: Config | None = None) -> Config:

@@ -10,6 +10,8 @@ from typing import Any
 
 import numpy as np
 
+from skysim.frames import yaw_of
+
 
 def as_points(array: Any, name: str = "positions") -> np.ndarray:
     """Return ``array`` as a float64 ``(N, 3)`` array or raise ``ValueError`` naming ``name``."""
@@ -26,16 +28,30 @@ class SwarmState:
     positions: (N, 3) m, world frame (X forward, Y left, Z up).
     velocities: (N, 3) m/s, world frame.
     time_s: simulated time of the snapshot, s.
+    orientations: (N, 4) unit quaternions (x, y, z, w), body to world, where the backend
+        knows attitudes (quadrotor, ROS 2 odometry); None = level, yaw 0 (kinematic).
+    uncertainty_m: (N,) m, how far drone i may be from its reported position (ROS 2: v_max
+        x the age of stale odometry); safety filters keep r_min + u_i + u_j between i and j
+        and command drones with u_i > 0 zero velocity. None = all zero.
     """
 
     positions: np.ndarray
     velocities: np.ndarray
     time_s: float = 0.0
+    orientations: np.ndarray | None = None
+    uncertainty_m: np.ndarray | None = None
 
     @property
     def n(self) -> int:
         """Number of drones."""
         return int(self.positions.shape[0])
+
+    @property
+    def yaw_rad(self) -> np.ndarray:
+        """(N,) rad: each drone's heading from ``orientations`` (zeros without them)."""
+        if self.orientations is None:
+            return np.zeros(self.n)
+        return yaw_of(self.orientations)
 
     @classmethod
     def at_rest(cls, positions: Any, time_s: float = 0.0) -> SwarmState:

@@ -4,7 +4,14 @@
 of the control period on the wall clock and returns the latest ``/{name}/odom``; ``reset``
 cannot place drones, so it waits for every drone's first odometry and returns where they
 are. Time is ticks x dt (wall-paced). The link (DDS or rclpy) is any object with
-`poll_odometry`, `publish_cmd_vel`, ``positions``, ``velocities``, ``seen``, `close`.
+`poll_odometry`, `publish_cmd_vel`, ``positions``, ``velocities``, ``seen``, `close`, and
+optionally ``orientations`` (N, 4) (without them: level, yaw 0).
+
+Frames (``[ros2]``, `skysim.ros2.params.Ros2Params`): SkySim commands world-frame
+velocities; with ``cmd_vel_frame = "body"`` (the default: Crazyflie and Gazebo velocity
+controllers) each drone's command is turned by minus its current yaw, read from its
+odometry's orientation, before it is published. The odometry twist is read in its child
+(body) frame (``odom_twist_frame``) and rotated to world with the full orientation.
 
 As a registered backend (``--backend ros2``) names come from ``SKYSIM_ROS2_NAMES``
 (comma-separated; default crazyflie, crazyflie2, ...) and the domain from ``ROS_DOMAIN_ID``.
@@ -21,6 +28,7 @@ import numpy as np
 
 from skysim.config import Config
 from skysim.errors import BackendUnavailable, InvalidInput
+from skysim.frames import identity, rotate, unit_quaternions, yaw_of, yaw_rotate
 from skysim.ros2.names import drone_names, odom_topic
 from skysim.types import SwarmState
 
@@ -32,6 +40,13 @@ def _default_link(names: Sequence[str]) -> Any:
     from skysim.ros2.dds import DdsSwarmLink
 
     return DdsSwarmLink(names)
+
+
+def cmd_vel_in_frame(velocities: np.ndarray, yaw_rad: np.ndarray, frame: str) -> np.ndarray:
+    """The cmd_vel linear velocities (N, 3) m/s to publish for world-frame commands
+    velocities (N, 3) m/s: "body" turns each by minus drone i's yaw_rad (N,) rad,
+    R_z(-yaw) v (z unchanged); "world" returns them as they are."""
+    return yaw_rotate(velocities, -yaw_rad) if frame == "body" else velocities
 
 
 class Ros2Backend:
@@ -51,6 +66,8 @@ class Ros2Backend:
                  names: Sequence[str] | None = None,
                  odom_timeout_s: float = ODOM_TIMEOUT_S) -> None:
         self.config = config or Config()
+        self.params = self.config.ros2
+        self.params.validate()
         env_names = os.environ.get("SKYSIM_ROS2_NAMES")
         self._names = names or (env_names.split(",") if env_names else None)
         self._factory = link_factory or _default_link
@@ -65,9 +82,25 @@ class Ros2Backend:
         """Seconds since reset (ticks x dt), s."""
         return self._time
 
+    @property
+    def orientations(self) -> np.ndarray:
+        """(N, 4) quaternions (x, y, z, w), body to world, from the latest odometry."""
+        q = getattr(self.link, "orientations", None)
+        return identity(len(self.link.names)) if q is None else unit_quaternions(q)
+
+    @property
+    def yaw(self) -> np.ndarray:
+        """(N,) rad: each drone's heading from its latest odometry."""
+        return yaw_of(self.orientations)
+
     def state(self) -> SwarmState:
-        """The latest odometry: positions (N, 3) m, velocities (N, 3) m/s, world."""
-        return SwarmState(self.link.positions.copy(), self.link.velocities.copy(), self._time)
+        """The latest odometry: positions (N, 3) m, velocities (N, 3) m/s, world;
+        orientations (N, 4)."""
+        q = self.orientations
+        v = np.array(self.link.velocities, dtype=np.float64)
+        if self.params.odom_twist_frame == "body":
+            v = rotate(q, v)
+        return SwarmState(self.link.positions.copy(), v, self._time, orientations=q)
 
     def reset(self, positions: Any) -> SwarmState:
         """Connect for len(positions) drones and wait for each one's odometry (the positions
@@ -99,7 +132,7 @@ class Ros2Backend:
         period dt s, and return the latest odometry."""
         cmd = np.array(velocity_cmds, dtype=np.float64)
         cmd[~np.isfinite(cmd).all(axis=1)] = 0.0
-        self.link.publish_cmd_vel(cmd)
+        self.link.publish_cmd_vel(cmd_vel_in_frame(cmd, self.yaw, self.params.cmd_vel_frame))
         self._deadline = max(self._deadline + dt, time.perf_counter() - dt)
         delay = self._deadline - time.perf_counter()
         if delay > 0:

@@ -142,13 +142,15 @@ def encode_twist(linear: Sequence[float], angular: Sequence[float] = (0.0, 0.0, 
 
 
 def encode_odometry(t: float, frame_id: str, child_frame_id: str, position: Sequence[float],
-                    velocity: Sequence[float]) -> bytes:
-    """nav_msgs/msg/Odometry: position m and linear velocity m/s (identity orientation,
-    zero angular velocity and covariances)."""
+                    velocity: Sequence[float],
+                    orientation: Sequence[float] = IDENTITY_QUATERNION) -> bytes:
+    """nav_msgs/msg/Odometry: position m (in frame_id), orientation (x, y, z, w) and linear
+    velocity m/s (in child_frame_id, as nav_msgs defines the twist); zero angular velocity
+    and covariances."""
     w = CdrWriter()
     w.header(t, frame_id)
     w.string(child_frame_id)
-    w.f64(*position, *IDENTITY_QUATERNION)
+    w.f64(*position, *orientation)
     w.f64_array(np.zeros(36))
     w.f64(*velocity, 0.0, 0.0, 0.0)
     w.f64_array(np.zeros(36))
@@ -241,19 +243,23 @@ class OdometryBatch(_Batch):
             pose = _pose_offset(head, len(child_frame_ids[i].encode()) + 1)
             twist = pose + 7 * 8 + 36 * 8  # past the pose and its covariance
             return {"sec": ("<i4", 4), "nanosec": ("<u4", 8), "position": (("<f8", 3), pose),
-                    "velocity": (("<f8", 3), twist)}
+                    "orientation": (("<f8", 4), pose + 3 * 8), "velocity": (("<f8", 3), twist)}
 
         super().__init__(templates, layout)
 
     def encode(self, t: float, positions: np.ndarray, velocities: np.ndarray,
-               only: Sequence[int] | None = None) -> list[bytes]:
-        """positions (N, 3) m, velocities (N, 3) m/s, world, at time t, s -> N messages
-        (or those of the drones in ``only``)."""
+               only: Sequence[int] | None = None,
+               orientations: np.ndarray | None = None) -> list[bytes]:
+        """positions (N, 3) m, world; velocities (N, 3) m/s in each child (body) frame;
+        orientations (N, 4) (x, y, z, w), body to world (None: identity); at time t, s ->
+        N messages (or those of the drones in ``only``)."""
         sec, nanosec = stamp(t)
         for rows, records in self.groups:
             records["sec"] = sec
             records["nanosec"] = nanosec
             records["position"] = positions[rows]
+            records["orientation"] = (IDENTITY_QUATERNION if orientations is None
+                                      else orientations[rows])
             records["velocity"] = velocities[rows]
         return self.messages(only)
 

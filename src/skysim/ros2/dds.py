@@ -13,12 +13,14 @@ given; interfaces and peers come from ``CYCLONEDDS_URI`` as usual.
 from __future__ import annotations
 
 import os
+import time
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from skysim.errors import BackendUnavailable
+from skysim.frames import identity
 from skysim.ros2.cdr import stamp
 from skysim.ros2.names import (
     COMMAND_TOPIC,
@@ -90,8 +92,11 @@ def _take(reader: Any, kind: Any) -> list[Any]:
 class DdsSwarmLink:
     """The controller's topics for drones ``names``: see the module docstring.
 
-    positions, velocities: (N, 3) m and m/s, world, from the latest odometry of each
-    drone; seen: (N,) bool, which drones have reported at all.
+    From the latest odometry of each drone: positions (N, 3) m, world; velocities (N, 3)
+    m/s, the twist's linear part as sent (nav_msgs: child frame; `Ros2Backend` rotates it);
+    orientations (N, 4) quaternions (x, y, z, w), body to world; seen (N,) bool, which
+    drones have reported at all; received_s (N,) s, `time.monotonic()` when each drone's
+    latest odometry was taken (-inf before the first).
     """
 
     def __init__(self, names: Sequence[str], domain: int | None = None) -> None:
@@ -108,19 +113,27 @@ class DdsSwarmLink:
         self._use_apf = self.node.reader(USE_APF_TOPIC, t.Bool_)
         self.positions = np.zeros((n, 3))
         self.velocities = np.zeros((n, 3))
+        self.orientations = identity(n)
         self.seen = np.zeros(n, bool)
+        self.received_s = np.full(n, -np.inf)
 
     def poll_odometry(self) -> None:
-        """Take every new odometry sample; keep the latest per drone."""
+        """Take every new odometry sample; keep the latest per drone, stamped on arrival."""
         for i, reader in enumerate(self._odom):
-            for sample in _take(reader, self.node.types.Odometry_):
-                p, v = sample.pose.pose.position, sample.twist.twist.linear
-                self.positions[i] = (p.x, p.y, p.z)
-                self.velocities[i] = (v.x, v.y, v.z)
-                self.seen[i] = True
+            samples = _take(reader, self.node.types.Odometry_)
+            if not samples:
+                continue
+            pose, v = samples[-1].pose.pose, samples[-1].twist.twist.linear
+            p, q = pose.position, pose.orientation
+            self.positions[i] = (p.x, p.y, p.z)
+            self.orientations[i] = (q.x, q.y, q.z, q.w)
+            self.velocities[i] = (v.x, v.y, v.z)
+            self.seen[i] = True
+            self.received_s[i] = time.monotonic()
 
     def publish_cmd_vel(self, velocities: np.ndarray) -> None:
-        """velocities: (N, 3) m/s, world; one Twist per drone."""
+        """velocities: (N, 3) m/s, in the frame the drones read (see `Ros2Backend`); one
+        Twist per drone."""
         t = self.node.types
         for writer, (x, y, z) in zip(self._cmd, np.asarray(velocities).tolist(), strict=True):
             writer.write(t.Twist_(linear=t.Vector3_(x, y, z)))
@@ -168,18 +181,22 @@ class DdsDroneLink:
             out.append(None if last is None else np.array([last.x, last.y, last.z]))
         return out
 
-    def publish_odometry(self, t_s: float, positions: np.ndarray,
-                         velocities: np.ndarray) -> None:
-        """positions (N, 3) m, velocities (N, 3) m/s, world, stamped t_s."""
+    def publish_odometry(self, t_s: float, positions: np.ndarray, velocities: np.ndarray,
+                         orientations: np.ndarray | None = None,
+                         only: Sequence[int] | None = None) -> None:
+        """positions (N, 3) m, world; velocities (N, 3) m/s in the child (body) frame, as
+        nav_msgs defines the twist; orientations (N, 4) (x, y, z, w), body to world (None:
+        identity); stamped t_s. ``only``: publish just these drones (default all)."""
         t = self.node.types
         sec, nanosec = stamp(t_s)
-        for name, writer, p, v in zip(self.names, self._odom, positions.tolist(),
-                                      velocities.tolist(), strict=True):
-            writer.write(t.Odometry_(
+        q = identity(len(self.names)) if orientations is None else orientations
+        p, v, q = positions.tolist(), velocities.tolist(), np.asarray(q).tolist()
+        for i in range(len(self.names)) if only is None else only:
+            pose = t.Pose_(position=t.Point_(*p[i]), orientation=t.Quaternion_(*q[i]))
+            self._odom[i].write(t.Odometry_(
                 header=t.Header_(t.Time_(sec, nanosec), WORLD_FRAME),
-                child_frame_id=body_frame(name),
-                pose=t.PoseWithCovariance_(pose=t.Pose_(position=t.Point_(*p))),
-                twist=t.TwistWithCovariance_(twist=t.Twist_(linear=t.Vector3_(*v)))))
+                child_frame_id=body_frame(self.names[i]), pose=t.PoseWithCovariance_(pose=pose),
+                twist=t.TwistWithCovariance_(twist=t.Twist_(linear=t.Vector3_(*v[i])))))
 
     def close(self) -> None:
         self.node.close()

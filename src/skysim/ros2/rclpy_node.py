@@ -14,12 +14,14 @@ from __future__ import annotations
 
 import argparse
 import threading
+import time
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from skysim.errors import BackendUnavailable
+from skysim.frames import identity
 from skysim.ros2.names import (
     COMMAND_TOPIC,
     EVENTS_TOPIC,
@@ -53,8 +55,12 @@ class RclpyLink:
         self.m, self.node, self.names = _ros(), node, list(names)
         n, self._lock = len(self.names), threading.Lock()
         self.positions, self.velocities = np.zeros((n, 3)), np.zeros((n, 3))
+        self.orientations = identity(n)
         self.seen = np.zeros(n, bool)
-        self._latest = np.zeros((n, 6))
+        self.received_s = np.full(n, -np.inf)
+        self._latest = np.zeros((n, 10))
+        self._latest[:, 9] = 1.0  # identity quaternion until the first message
+        self._arrived = np.full(n, -np.inf)
         self._commands: list[str] = []
         self._use_apf: list[bool] = []
         m = self.m
@@ -68,9 +74,11 @@ class RclpyLink:
         node.create_subscription(m["Bool"], USE_APF_TOPIC, self._on_use_apf, 10)
 
     def _on_odom(self, i: int, msg: Any) -> None:
-        p, v = msg.pose.pose.position, msg.twist.twist.linear
+        p, q, v = msg.pose.pose.position, msg.pose.pose.orientation, msg.twist.twist.linear
+        arrived = time.monotonic()
         with self._lock:
-            self._latest[i] = (p.x, p.y, p.z, v.x, v.y, v.z)
+            self._latest[i] = (p.x, p.y, p.z, v.x, v.y, v.z, q.x, q.y, q.z, q.w)
+            self._arrived[i] = arrived
             self.seen[i] = True
 
     def _on_command(self, msg: Any) -> None:
@@ -82,8 +90,12 @@ class RclpyLink:
             self._use_apf.append(bool(msg.data))
 
     def poll_odometry(self) -> None:
+        """The latest odometry as `skysim.ros2.dds.DdsSwarmLink` holds it (velocities as
+        sent, orientations (x, y, z, w), received_s stamped in the callback)."""
         with self._lock:
-            self.positions, self.velocities = self._latest[:, :3].copy(), self._latest[:, 3:].copy()
+            latest, self.received_s = self._latest.copy(), self._arrived.copy()
+        self.positions, self.velocities = latest[:, :3], latest[:, 3:6]
+        self.orientations = latest[:, 6:]
 
     def publish_cmd_vel(self, velocities: np.ndarray) -> None:
         for publisher, (x, y, z) in zip(self._cmd, np.asarray(velocities).tolist(), strict=True):

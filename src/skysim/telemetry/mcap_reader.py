@@ -4,7 +4,8 @@ One sequential pass over the file's records (mcap's ``StreamReader``), each mess
 decoded by ``mcap-ros2-support``'s CDR decoder, so a file whose writer was killed reads
 up to its last completed chunk: `RecordedRun.complete` is False then. The run's arrays
 come from the full-rate ``/swarm/state``; only ticks whose per-tick messages all arrived
-are kept.
+are kept. `read_odometry` gives the per-drone ``/{name}/odom`` back with its twist turned
+from the child (body) frame into world, so it matches ``/swarm/state``.
 """
 
 from __future__ import annotations
@@ -21,7 +22,8 @@ import numpy as np
 
 from skysim.config import Config, config_from_dict
 from skysim.errors import BackendUnavailable, InvalidInput
-from skysim.ros2.names import COMMAND_TOPIC, EVENTS_TOPIC, GOALS_TOPIC
+from skysim.frames import rotate
+from skysim.ros2.names import COMMAND_TOPIC, EVENTS_TOPIC, GOALS_TOPIC, odom_topic
 from skysim.telemetry.mcap_recorder import (
     ACTIVE_TOPIC,
     FILTER_MS_TOPIC,
@@ -59,6 +61,18 @@ class RecordedRun:
     commands: list[str]
     complete: bool
     metadata: dict[str, dict[str, str]] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class OdometryTrack:
+    """One drone's recorded ``/{name}/odom``, K messages: times_s (K,) s; positions (K, 3)
+    m, world; orientations (K, 4) quaternions (x, y, z, w), body to world; velocities
+    (K, 3) m/s, world (the recorded child-frame twist rotated back)."""
+
+    times_s: np.ndarray
+    positions: np.ndarray
+    orientations: np.ndarray
+    velocities: np.ndarray
 
 
 def _mcap_modules() -> tuple[Any, Any, Any]:
@@ -131,6 +145,31 @@ def read_run(path: str | Path) -> RecordedRun:
     recording = _recording(messages, len(names))
     commands = [m.message.data for m in messages if m.topic == COMMAND_TOPIC]
     return RecordedRun(recording, config, names, start, steps, commands, complete, metadata)
+
+
+def read_odometry(path: str | Path) -> dict[str, OdometryTrack]:
+    """Every drone's ``/{name}/odom`` in a SkySim recording, by drone name."""
+    messages, metadata, _ = scan(path)
+    if METADATA_NAME not in metadata:
+        raise InvalidInput(f"{path} is not a SkySim recording (no '{METADATA_NAME}' metadata)")
+    return odometry_tracks(messages, json.loads(metadata[METADATA_NAME]["names"]))
+
+
+def odometry_tracks(messages: list[Decoded], names: list[str]) -> dict[str, OdometryTrack]:
+    """The odometry messages of drones ``names`` as arrays, twist rotated to world."""
+    rows: dict[str, list[tuple[float, ...]]] = {name: [] for name in names}
+    topics = {odom_topic(name): name for name in names}
+    for m in messages:
+        if m.topic in topics:
+            pose, v = m.message.pose.pose, m.message.twist.twist.linear
+            p, q = pose.position, pose.orientation
+            rows[topics[m.topic]].append((m.log_time_ns / 1e9, p.x, p.y, p.z, q.x, q.y, q.z,
+                                          q.w, v.x, v.y, v.z))
+    tracks = {}
+    for name, values in rows.items():
+        a = np.array(values, dtype=np.float64).reshape(-1, 11)
+        tracks[name] = OdometryTrack(a[:, 0], a[:, 1:4], a[:, 4:8], rotate(a[:, 4:8], a[:, 8:]))
+    return tracks
 
 
 def _recording(messages: list[Decoded], n: int) -> Recording:

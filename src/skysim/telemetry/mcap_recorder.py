@@ -5,8 +5,9 @@ Topics (world frame ``world``: X forward, Y left, Z up; stamps are simulated tim
 | topic | type | when |
 |---|---|---|
 | ``/swarm/state`` | std_msgs/msg/Float64MultiArray | every tick: (N, 9) rows, see below |
-| ``/{name}/odom`` | nav_msgs/msg/Odometry | per drone (position m, velocity m/s) |
-| ``/{name}/cmd_vel`` | geometry_msgs/msg/Twist | per drone (filtered command m/s) |
+| ``/{name}/odom`` | nav_msgs/msg/Odometry | per drone: position m, attitude, velocity m/s in
+  the child frame ``{name}/base_link`` (the body) |
+| ``/{name}/cmd_vel`` | geometry_msgs/msg/Twist | per drone (filtered command m/s, world) |
 | ``/swarm/desired_goals`` | geometry_msgs/msg/PoseArray | first tick and whenever goals change |
 | ``/skysim/user_command`` | std_msgs/msg/String | each command received |
 | ``/skysim/events`` | std_msgs/msg/String | every event as JSON (plan outcomes, ...) |
@@ -16,6 +17,10 @@ Topics (world frame ``world``: X forward, Y left, Z up; stamps are simulated tim
 | ``/skysim/markers`` | visualization_msgs/msg/MarkerArray | every tick: drones, goals, geofence |
 
 ``/swarm/state`` rows are x y z (m), vx vy vz (m/s), cmd_vx cmd_vy cmd_vz (m/s), world.
+Odometry follows nav_msgs: the pose's orientation is the backend's attitude
+(``SwarmState.orientations``: the quadrotor's, the ROS 2 odometry's; identity for the
+kinematic swarm) and the twist is that attitude's inverse applied to the world velocity
+(`skysim.telemetry.mcap_reader.odometry_tracks` turns it back).
 The per-drone topics go out every tick up to `PER_DRONE_MESSAGES_PER_TICK` / 2 drones and
 every k-th tick beyond (k = ceil(N / 100): 2 Hz at N = 1000, staggered across drones so
 each tick writes ~200), because the mcap writer costs ~14 us per message;
@@ -43,6 +48,7 @@ import numpy as np
 
 from skysim.config import Config
 from skysim.errors import BackendUnavailable
+from skysim.frames import unrotate
 from skysim.ros2 import cdr
 from skysim.ros2.markers import swarm_markers
 from skysim.ros2.msgdefs import schema_text
@@ -212,7 +218,9 @@ class McapRecorder:
     def _record_per_drone(self, t: float, ns: int, state: SwarmState, cmds: np.ndarray) -> None:
         """Drones i with i = tick (mod stride): staggered, so every tick costs the same."""
         drones = range(self.ticks % self.per_drone_stride, self.n, self.per_drone_stride)
-        odom = self._odom.encode(t, state.positions, state.velocities, drones)
+        q = state.orientations
+        body = state.velocities if q is None else unrotate(q, state.velocities)
+        odom = self._odom.encode(t, state.positions, body, drones, q)
         twist = self._twist.encode(cmds, drones)
         for i, odom_data, twist_data in zip(drones, odom, twist, strict=True):
             self._add(odom_topic(self.names[i]), ns, odom_data)

@@ -29,6 +29,7 @@ from skysim.backends.quadrotor.landing import LANDED_HEIGHT_M, TOUCHDOWN_HEIGHT_
 from skysim.backends.quadrotor.model import Box, swarm_xml
 from skysim.config import Config
 from skysim.errors import InvalidInput
+from skysim.frames import from_wxyz
 from skysim.types import SwarmState
 
 
@@ -114,9 +115,10 @@ class QuadrotorBackend:
     # --- what else a user may read ----------------------------------------------------
     @property
     def true_state(self) -> SwarmState:
-        """The engine's state (no noise, no latency): positions, velocities (N, 3), world."""
+        """The engine's state (no noise, no latency): positions, velocities (N, 3), world;
+        orientations (N, 4) quaternions (x, y, z, w), body to world."""
         return SwarmState(self._qpos_rows[:, :3].copy(), self._qvel_rows[:, :3].copy(),
-                          self._time)
+                          self._time, orientations=from_wxyz(self._qpos_rows[:, 3:7]))
 
     @property
     def motors_on(self) -> np.ndarray:
@@ -236,9 +238,10 @@ class QuadrotorBackend:
         state = self._history[0]
         std = self.params.odometry_noise_m
         if not std:
-            return SwarmState(state.positions, state.velocities, self._time)
+            return SwarmState(state.positions, state.velocities, self._time,
+                              orientations=state.orientations)
         p, v = dist.noisy_odometry(state.positions, state.velocities, std, self._rng)
-        return SwarmState(p, v, self._time)
+        return SwarmState(p, v, self._time, orientations=state.orientations)
 
 
 _DISTURBANCES = ("odometry_noise_m", "odometry_latency_s", "command_drop_rate", "wind_x_mps",
