@@ -21,7 +21,7 @@ import numpy as np
 
 from skysim.errors import BackendUnavailable
 from skysim.frames import identity
-from skysim.ros2.cdr import stamp
+from skysim.ros2.cdr import OdometryBatch, TwistBatch, stamp
 from skysim.ros2.names import (
     COMMAND_TOPIC,
     EVENTS_TOPIC,
@@ -84,6 +84,16 @@ class DdsNode:
         self._topics.clear()
 
 
+def write_encoded(writer: Any, data: bytes) -> None:
+    """Write one message already encoded as CDR (``data``: encapsulation header included,
+    as `skysim.ros2.cdr` makes it). The binding's own ``write`` serialises field by field
+    in Python, ~45 us a Twist: 45 ms a tick for 1000 drones, most of a 50 ms period."""
+    from cyclonedds._clayer import ddspy_write
+
+    if ddspy_write(writer._ref, data.ljust((len(data) + 3) & ~3, b"\0")) < 0:
+        raise BackendUnavailable(f"DDS write failed on {writer.topic.name}")
+
+
 def _take(reader: Any, kind: Any) -> list[Any]:
     """New samples of type ``kind`` (invalid samples, e.g. disposals, are skipped)."""
     return [s for s in reader.take(N=64) if isinstance(s, kind)]
@@ -107,6 +117,7 @@ class DdsSwarmLink:
         self._odom = [self.node.reader(odom_topic(m), t.Odometry_, reliable=False)
                       for m in self.names]
         self._cmd = [self.node.writer(cmd_vel_topic(m), t.Twist_) for m in self.names]
+        self._twists = TwistBatch(n)
         self._goals = self.node.writer(GOALS_TOPIC, t.PoseArray_)
         self._events = self.node.writer(EVENTS_TOPIC, t.String_)
         self._commands = self.node.reader(COMMAND_TOPIC, t.String_)
@@ -133,10 +144,10 @@ class DdsSwarmLink:
 
     def publish_cmd_vel(self, velocities: np.ndarray) -> None:
         """velocities: (N, 3) m/s, in the frame the drones read (see `Ros2Backend`); one
-        Twist per drone."""
-        t = self.node.types
-        for writer, (x, y, z) in zip(self._cmd, np.asarray(velocities).tolist(), strict=True):
-            writer.write(t.Twist_(linear=t.Vector3_(x, y, z)))
+        Twist per drone, encoded for all drones in one numpy pass (`TwistBatch`)."""
+        messages = self._twists.encode(np.asarray(velocities, dtype=np.float64))
+        for writer, data in zip(self._cmd, messages, strict=True):
+            write_encoded(writer, data)
 
     def publish_goals(self, t_s: float, goals: np.ndarray) -> None:
         """goals: (N, 3) m, world, as a PoseArray stamped t_s."""
@@ -171,6 +182,7 @@ class DdsDroneLink:
         self.names = list(names)
         self._cmd = [self.node.reader(cmd_vel_topic(m), t.Twist_) for m in self.names]
         self._odom = [self.node.writer(odom_topic(m), t.Odometry_) for m in self.names]
+        self._odometry = OdometryBatch(WORLD_FRAME, [body_frame(m) for m in self.names])
 
     def poll_cmd_vel(self) -> list[np.ndarray | None]:
         """Per drone, the latest commanded linear velocity (3,) m/s, or None if none new."""
@@ -187,16 +199,12 @@ class DdsDroneLink:
         """positions (N, 3) m, world; velocities (N, 3) m/s in the child (body) frame, as
         nav_msgs defines the twist; orientations (N, 4) (x, y, z, w), body to world (None:
         identity); stamped t_s. ``only``: publish just these drones (default all)."""
-        t = self.node.types
-        sec, nanosec = stamp(t_s)
-        q = identity(len(self.names)) if orientations is None else orientations
-        p, v, q = positions.tolist(), velocities.tolist(), np.asarray(q).tolist()
-        for i in range(len(self.names)) if only is None else only:
-            pose = t.Pose_(position=t.Point_(*p[i]), orientation=t.Quaternion_(*q[i]))
-            self._odom[i].write(t.Odometry_(
-                header=t.Header_(t.Time_(sec, nanosec), WORLD_FRAME),
-                child_frame_id=body_frame(self.names[i]), pose=t.PoseWithCovariance_(pose=pose),
-                twist=t.TwistWithCovariance_(twist=t.Twist_(linear=t.Vector3_(*v[i])))))
+        drones = range(len(self.names)) if only is None else only
+        messages = self._odometry.encode(t_s, np.asarray(positions, dtype=np.float64),
+                                         np.asarray(velocities, dtype=np.float64),
+                                         only=list(drones), orientations=orientations)
+        for i, data in zip(drones, messages, strict=True):
+            write_encoded(self._odom[i], data)
 
     def close(self) -> None:
         self.node.close()
