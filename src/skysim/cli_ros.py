@@ -96,6 +96,9 @@ def add_ros2(commands: argparse._SubParsersAction) -> None:
     standin.add_argument("--cmd-vel-frame", choices=FRAMES, default="body",
                          help="frame the drones read cmd_vel in: body (turned by their yaw, "
                               "as Gazebo and the Crazyflie; default) or world")
+    standin.add_argument("--silence", action="append", default=[], metavar="DRONE@T0-T1",
+                         help="publish no odometry for drone index DRONE (0-based, or 'all') "
+                              "from T0 to T1 s after start, as a lost link (repeatable)")
     standin.set_defaults(handler=handle_standin)
     send = sub.add_parser("send", help="publish one command on /skysim/user_command")
     send.add_argument("text", metavar="TEXT")
@@ -193,12 +196,13 @@ def handle_standin(args: argparse.Namespace) -> int:
         raise InvalidInput(f"--positions holds {len(start)} drones but --drones is "
                            f"{args.drones}")
     yaw = _yaw_rad(args.yaw, args.drones)
+    silence = [_silence(text, args.drones) for text in args.silence]
     link = DdsDroneLink(_names(args, args.drones), args.domain)
     print(f"standin up: {args.drones} drones at {args.rate:g} Hz", file=sys.stderr, flush=True)
     try:
         run_standin(link, start, rate_hz=args.rate, velocity_lag_s=args.lag,
                     duration_s=args.duration, should_stop=stop_on_sigterm(), yaw_rad=yaw,
-                    cmd_vel_frame=args.cmd_vel_frame)
+                    cmd_vel_frame=args.cmd_vel_frame, silence=silence)
     except KeyboardInterrupt:
         pass
     finally:
@@ -217,6 +221,22 @@ def _yaw_rad(text: str, n: int) -> list[float]:
     if len(degrees) not in (1, n) or not all(map(math.isfinite, degrees)):
         raise InvalidInput(f"--yaw needs one finite heading or {n} (one per drone), got {text!r}")
     return [math.radians(d) for d in (degrees * n if len(degrees) == 1 else degrees)]
+
+
+def _silence(text: str, n: int) -> tuple[int | None, float, float]:
+    """``--silence DRONE@T0-T1`` as (index or None for all, T0 s, T1 s)."""
+    try:
+        drone, window = text.split("@")
+        start, end = (float(part) for part in window.split("-"))
+        index = None if drone == "all" else int(drone)
+    except ValueError:
+        raise InvalidInput(f"--silence must be DRONE@T0-T1 (e.g. 1@3-5 or all@7-9), got "
+                           f"{text!r}") from None
+    if index is not None and not 0 <= index < n:
+        raise InvalidInput(f"--silence drone {index} is not one of 0..{n - 1}")
+    if not 0 <= start < end:
+        raise InvalidInput(f"--silence needs 0 <= T0 < T1, got {text!r}")
+    return index, start, end
 
 
 def _publish_once(topic: str, make: str, value: object, domain: int | None) -> int:

@@ -155,7 +155,8 @@ class Event:
 
     kind: one of "command" (text received), "plan_applied" (new goals flying; starts a
         segment), "plan_rejected" (guard refused it; holding), "plan_failed" (planner error
-        or timeout; holding), "converged", "stalled", "time_limit".
+        or timeout; holding), "converged", "stalled", "time_limit"; on ROS 2 "odom_stale",
+        "odom_resumed" (`skysim.ros2.watchdog`).
     data: JSON-able details (planner, latency_s, reason, ...).
     """
 

@@ -13,14 +13,25 @@ controllers) each drone's command is turned by minus its current yaw, read from 
 odometry's orientation, before it is published. The odometry twist is read in its child
 (body) frame (``odom_twist_frame``) and rotated to world with the full orientation.
 
+Odometry watchdog (`skysim.ros2.watchdog`): a drone whose latest odometry arrived longer
+ago than ``odom_stale_s`` (wall clock; links stamp ``received_s`` on arrival) is commanded
+zero velocity, and the state gives it ``uncertainty_m`` = apf.v_max x age, which the
+safety filters add to its pair separations. `stale` and `stale_age_s` say which and how
+old; the events ("odom_stale", "odom_resumed") go to ``on_event(kind, message, **data)``
+(a bridge sets ``backend.on_event = session.emit``), else straight onto the link's
+``/skysim/events``; either way each one is also printed as one line on stderr.
+
 As a registered backend (``--backend ros2``) names come from ``SKYSIM_ROS2_NAMES``
 (comma-separated; default crazyflie, crazyflie2, ...) and the domain from ``ROS_DOMAIN_ID``.
 """
 
 from __future__ import annotations
 
+import json
 import os
+import sys
 import time
+from collections import deque
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -30,7 +41,8 @@ from skysim.config import Config
 from skysim.errors import BackendUnavailable, InvalidInput
 from skysim.frames import identity, rotate, unit_quaternions, yaw_of, yaw_rotate
 from skysim.ros2.names import drone_names, odom_topic
-from skysim.types import SwarmState
+from skysim.ros2.watchdog import OdomWatchdog
+from skysim.types import Event, SwarmState
 
 ODOM_TIMEOUT_S = 10.0
 """How long `reset` waits for every drone's first odometry, s."""
@@ -74,6 +86,13 @@ class Ros2Backend:
         self.odom_timeout_s = odom_timeout_s
         self.link: Any = None
         self.hooks: list[Callable[[Ros2Backend], None]] = []
+        self.on_event: Callable[..., object] | None = None
+        """Where watchdog events go: ``on_event(kind, message, **data)`` (Session.emit)."""
+        self.events: deque[Event] = deque(maxlen=100)
+        """The latest watchdog events, oldest first."""
+        self.say: Callable[[str], None] = lambda line: print(f"skysim ros2: {line}",
+                                                             file=sys.stderr, flush=True)
+        self.watchdog: OdomWatchdog | None = None
         self._time = 0.0
         self._deadline = time.perf_counter()
 
@@ -93,14 +112,24 @@ class Ros2Backend:
         """(N,) rad: each drone's heading from its latest odometry."""
         return yaw_of(self.orientations)
 
+    def stale(self) -> np.ndarray:
+        """(N,) bool: drones whose odometry was older than ``odom_stale_s`` at the last
+        poll (reset or step)."""
+        return self._watch().stale.copy()
+
+    def stale_age_s(self) -> np.ndarray:
+        """(N,) s: the wall-clock age of each drone's latest odometry at the last poll."""
+        return self._watch().age_s.copy()
+
     def state(self) -> SwarmState:
         """The latest odometry: positions (N, 3) m, velocities (N, 3) m/s, world;
-        orientations (N, 4)."""
+        orientations (N, 4); uncertainty_m (N,) m where odometry is stale, else None."""
         q = self.orientations
         v = np.array(self.link.velocities, dtype=np.float64)
         if self.params.odom_twist_frame == "body":
             v = rotate(q, v)
-        return SwarmState(self.link.positions.copy(), v, self._time, orientations=q)
+        return SwarmState(self.link.positions.copy(), v, self._time, orientations=q,
+                          uncertainty_m=self._watch().uncertainty_m())
 
     def reset(self, positions: Any) -> SwarmState:
         """Connect for len(positions) drones and wait for each one's odometry (the positions
@@ -125,6 +154,9 @@ class Ros2Backend:
             time.sleep(0.01)
         self._time = 0.0
         self._deadline = time.perf_counter()
+        self.watchdog = OdomWatchdog(self.link.names, self.params.odom_stale_s,
+                                     self.config.apf.v_max, self._emit)
+        self._check_odometry()
         return self.state()
 
     def step(self, velocity_cmds: Any, dt: float) -> SwarmState:
@@ -132,6 +164,7 @@ class Ros2Backend:
         period dt s, and return the latest odometry."""
         cmd = np.array(velocity_cmds, dtype=np.float64)
         cmd[~np.isfinite(cmd).all(axis=1)] = 0.0
+        cmd[self._watch().stale] = 0.0  # never steer a drone on data that old
         self.link.publish_cmd_vel(cmd_vel_in_frame(cmd, self.yaw, self.params.cmd_vel_frame))
         self._deadline = max(self._deadline + dt, time.perf_counter() - dt)
         delay = self._deadline - time.perf_counter()
@@ -139,9 +172,31 @@ class Ros2Backend:
             time.sleep(delay)
         self.link.poll_odometry()
         self._time += dt
+        self._check_odometry()
         for hook in self.hooks:
             hook(self)
         return self.state()
+
+    def _watch(self) -> OdomWatchdog:
+        if self.watchdog is None:
+            raise RuntimeError("Ros2Backend.reset(positions) must be called before use")
+        return self.watchdog
+
+    def _check_odometry(self) -> None:
+        """Age every drone's odometry (links without ``received_s`` never go stale)."""
+        received = getattr(self.link, "received_s", None)
+        now = time.monotonic()
+        self._watch().check(np.full(len(self.link.names), now) if received is None
+                            else received, now)
+
+    def _emit(self, kind: str, message: str, **data: object) -> None:
+        event = Event(self._time, kind, message, dict(data))
+        self.events.append(event)
+        self.say(message)
+        if self.on_event is not None:
+            self.on_event(kind, message, **data)
+        elif hasattr(self.link, "publish_event"):
+            self.link.publish_event(json.dumps(event.to_dict()))
 
     def close(self) -> None:
         """Command zero velocity to every drone and leave."""

@@ -10,6 +10,10 @@ Each drone holds a fixed heading, ``yaw_rad`` (N,) rad (default 0). With
 is read in the drone's heading frame and turned by +yaw into world; the odometry carries
 the heading as its orientation and the twist in the child (body) frame, as nav_msgs
 defines it. At yaw 0 the frames coincide.
+
+``silence`` windows (drone index or None for all, start s, end s, from the stand-in's
+start) stop a drone's odometry meanwhile while it keeps flying: a lost radio link, for
+trying the bridge's odometry watchdog.
 """
 
 from __future__ import annotations
@@ -17,7 +21,7 @@ from __future__ import annotations
 import math
 import signal
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -27,17 +31,20 @@ from skysim.frames import from_yaw, yaw_rotate
 
 CMD_TIMEOUT_S = 0.5
 """A command older than this is dropped (the drone stops), s."""
+Silence = tuple[int | None, float, float]
+"""A window without odometry: drone index (None: all), start s, end s."""
 
 
 def run_standin(link: Any, start_positions: np.ndarray, *, rate_hz: float = 50.0,
                 velocity_lag_s: float = 0.0, duration_s: float | None = None,
                 cmd_timeout_s: float = CMD_TIMEOUT_S,
                 should_stop: Callable[[], bool] = lambda: False,
-                yaw_rad: Any = 0.0, cmd_vel_frame: str = "body") -> int:
+                yaw_rad: Any = 0.0, cmd_vel_frame: str = "body",
+                silence: Sequence[Silence] = ()) -> int:
     """Simulate until ``duration_s`` (None: forever) or ``should_stop()``; returns the number
     of steps. link: a `skysim.ros2.dds.DdsDroneLink` (poll_cmd_vel, publish_odometry).
     start_positions: (N, 3) m, world. yaw_rad: (N,) or one heading, rad. cmd_vel_frame:
-    "body" or "world" (see the module docstring)."""
+    "body" or "world"; silence: windows without odometry (see the module docstring)."""
     backend = KinematicBackend(velocity_lag_s=velocity_lag_s)
     state = backend.reset(start_positions)
     n, dt = state.n, 1.0 / rate_hz
@@ -49,8 +56,11 @@ def run_standin(link: Any, start_positions: np.ndarray, *, rate_hz: float = 50.0
     steps = 0
 
     def publish() -> None:
-        link.publish_odometry(state.time_s, state.positions,
-                              yaw_rotate(state.velocities, -yaw), attitude)
+        quiet = silent(silence, n, time.monotonic() - began)
+        if not quiet.all():
+            link.publish_odometry(state.time_s, state.positions,
+                                  yaw_rotate(state.velocities, -yaw), attitude,
+                                  only=np.flatnonzero(~quiet).tolist() if quiet.any() else None)
 
     publish()
     while not should_stop() and (duration_s is None or time.monotonic() - began < duration_s):
@@ -65,6 +75,16 @@ def run_standin(link: Any, start_positions: np.ndarray, *, rate_hz: float = 50.0
         deadline = max(deadline + dt, time.monotonic() - dt)
         time.sleep(max(0.0, deadline - time.monotonic()))
     return steps
+
+
+def silent(windows: Sequence[Silence], n: int, t_s: float) -> np.ndarray:
+    """(n,) bool: the drones whose odometry a window (drone or None for all, start s,
+    end s) silences at t_s s."""
+    quiet = np.zeros(n, dtype=bool)
+    for drone, start, end in windows:
+        if start <= t_s < end:
+            quiet[slice(None) if drone is None else drone] = True
+    return quiet
 
 
 def stop_on_sigterm() -> Callable[[], bool]:

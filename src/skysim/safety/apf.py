@@ -28,6 +28,10 @@ paper's node instead ignores pairs closer than 1 cm.)
 
 Neighbours come from `scipy.spatial.cKDTree.query_pairs`; each pair is evaluated once and
 its push is added to i and subtracted from j with one `np.bincount`.
+
+Uncertain drones (``SwarmState.uncertainty_m``, `skysim.safety.uncertainty`): a pair acts
+below r_min + u_i + u_j instead of r_min, with Krep (r_min + u_i + u_j - d_ij), and a drone
+with u_i > 0 is commanded zero velocity. Without uncertainty the maths above is unchanged.
 """
 
 from __future__ import annotations
@@ -40,6 +44,7 @@ from scipy.spatial import cKDTree
 from skysim.config import ApfParams, Config
 from skysim.safety.base import FILTERS
 from skysim.safety.deadlock import DeadlockResolver
+from skysim.safety.uncertainty import grown_pairs, uncertainty_of
 from skysim.types import FilterResult, SwarmState, as_points
 
 COINCIDENT_M = 1e-9
@@ -100,25 +105,28 @@ def candidate_pairs(p: np.ndarray, r: float) -> tuple[np.ndarray, np.ndarray]:
     return pairs[:, 0], pairs[:, 1]
 
 
-def repulsion(p: np.ndarray, i: np.ndarray, j: np.ndarray, params: ApfParams
-              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def repulsion(p: np.ndarray, i: np.ndarray, j: np.ndarray, params: ApfParams,
+              radius: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Eqs. 4 and 2: summed repulsion on every drone from candidate pairs (i, j).
 
-    Candidates at d_ij >= r_min are dropped here, so the boundary is exactly Eq. 4's strict
-    inequality. Returns (v_rep (N, 3) m/s, pair i, pair j) for the pairs that acted.
+    Candidates at d_ij >= r_min (or their own ``radius`` (P,) m, where uncertainty grew
+    it) are dropped here, so the boundary is exactly Eq. 4's strict inequality. Returns
+    (v_rep (N, 3) m/s, pair i, pair j) for the pairs that acted.
     """
     diff = p.take(i, axis=0)
     diff -= p.take(j, axis=0)
     d = row_norms(diff)
-    acting = d < params.r_min
+    r: float | np.ndarray = params.r_min if radius is None else radius
+    acting = d < r
     if not acting.all():
         i, j, diff, d = i[acting], j[acting], diff[acting], d[acting]
+        r = r if radius is None else r[acting]
     coincident = d < COINCIDENT_M
     if coincident.any():
         diff[coincident] = (-1.0, 0.0, 0.0)  # n_ij = sign(i - j) X, as i < j
-        scale = params.krep * (params.r_min - d) / np.where(coincident, 1.0, d)
+        scale = params.krep * (r - d) / np.where(coincident, 1.0, d)
     else:
-        scale = params.krep * (params.r_min - d) / d
+        scale = params.krep * (r - d) / d
     diff *= scale[:, None]  # now push_ij = v_rep,ij; it acts on i and -push_ij on j
     n = p.shape[0]
     v_rep = np.empty((n, 3))
@@ -128,11 +136,13 @@ def repulsion(p: np.ndarray, i: np.ndarray, j: np.ndarray, params: ApfParams
     return v_rep, i, j
 
 
-def apf_velocities(positions: Any, goals: Any, params: ApfParams
+def apf_velocities(positions: Any, goals: Any, params: ApfParams,
+                   uncertainty: np.ndarray | None = None
                    ) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
     """The APF safety filter, Eqs. 2-5, for the whole swarm at once.
 
     positions: (N, 3) m, world. goals: (N, 3) m, world, row i is drone i's goal.
+    uncertainty: (N,) m or None (see the module docstring).
     Returns (velocities (N, 3) m/s world, active (N,) bool, info) where active is True for
     drones that felt repulsion or whose command a v_max saturation changed, and info is
     ``{"pairs": pairs inside r_min, "saturated": drones whose command was saturated}``.
@@ -140,24 +150,31 @@ def apf_velocities(positions: Any, goals: Any, params: ApfParams
     """
     p, g = check_inputs(positions, goals)
     v, clamped = attraction(p, g, params)
-    v, active, _, info = apf_command(p, v, clamped, params)
+    v, active, _, info = apf_command(p, v, clamped, params, uncertainty)
     return v, active, info
 
 
-def apf_command(p: np.ndarray, v_att: np.ndarray, clamped: np.ndarray, params: ApfParams
+def apf_command(p: np.ndarray, v_att: np.ndarray, clamped: np.ndarray, params: ApfParams,
+                uncertainty: np.ndarray | None = None
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict[str, int]]:
     """Eqs. 4, 2 and 5 on a given attraction: v_cmd = sat(v_att + sum_j v_rep,ij, v_max).
 
     p: (N, 3) m, world. v_att: (N, 3) m/s, overwritten with the command. clamped: (N,) bool,
-    rows the attraction clamp shortened. Returns (velocities (N, 3) m/s, active (N,) bool,
-    repelled (N,) bool: drones with a neighbour inside r_min, info as `apf_velocities`).
+    rows the attraction clamp shortened. uncertainty: (N,) m or None: pairs act inside
+    r_min + u_i + u_j and drones with u_i > 0 get zero. Returns (velocities (N, 3) m/s,
+    active (N,) bool, repelled (N,) bool: drones with a neighbour inside their pair's
+    radius, info as `apf_velocities`).
     """
     v = v_att
-    i, j = candidate_pairs(p, params.r_min)
+    radius = None
+    if uncertainty is None:
+        i, j = candidate_pairs(p, params.r_min)
+    else:
+        i, j, radius = grown_pairs(p, params.r_min, uncertainty)
     repelled = np.zeros(p.shape[0], dtype=bool)
     pairs = 0
     if i.size:
-        v_rep, i, j = repulsion(p, i, j, params)
+        v_rep, i, j = repulsion(p, i, j, params, radius)
         pairs = int(i.size)
         if pairs:
             v += v_rep
@@ -165,6 +182,10 @@ def apf_command(p: np.ndarray, v_att: np.ndarray, clamped: np.ndarray, params: A
             repelled[j] = True
     saturated = saturate(v, params.v_max) | clamped
     active = repelled | saturated
+    if uncertainty is not None:
+        fixed = uncertainty > 0
+        v[fixed] = 0.0
+        active |= fixed
     return v, active, repelled, {"pairs": pairs, "saturated": int(saturated.sum())}
 
 
@@ -201,8 +222,10 @@ class ApfFilter:
     def filter(self, state: SwarmState, goals: np.ndarray, dt: float) -> FilterResult:
         """goals: (N, 3) m, world; dt: s (advances the deadlock timers; Eqs. 2-5 do not
         use it). Returns velocities (N, 3) m/s world, bounded by v_max."""
+        uncertainty = uncertainty_of(state)
         if self.deadlock is None:
-            velocities, active, info = apf_velocities(state.positions, goals, self.params)
+            velocities, active, info = apf_velocities(state.positions, goals, self.params,
+                                                      uncertainty)
             return FilterResult(velocities, active, info)
         p, g = check_inputs(state.positions, goals)
         v_att, clamped = attraction(p, g, self.params)
@@ -213,6 +236,9 @@ class ApfFilter:
         biased = self.deadlock.bias(p, g, nominal)
         if biased is not nominal:
             v_att = biased.copy() if clamp else v_att + (biased - nominal)
-        velocities, active, repelled, info = apf_command(p, v_att, clamped, self.params)
+        velocities, active, repelled, info = apf_command(p, v_att, clamped, self.params,
+                                                         uncertainty)
         info.update(self.deadlock.update(p, g, nominal, velocities, dt, crowded=repelled))
+        if uncertainty is not None:
+            self.deadlock.blocked_s[uncertainty > 0] = 0.0  # held on purpose, not blocked
         return FilterResult(velocities, active, info)

@@ -63,6 +63,11 @@ rests for every drone, also those that have left the lattice for their exact goa
 yield pushes moved drones settled next to a late one off their goals and onto the cells
 of drones still routing (N = 1000 swap: 97 % home and stalled, against all in 111 s).
 
+Uncertain drones (``SwarmState.uncertainty_m``, `skysim.safety.uncertainty`): the pair
+row (1) uses r_safe + u_i + u_j, pairs are sought within the sensing radius + u_i + u_j,
+and a drone with u_i > 0 is fixed at u_i = 0 (box (2) closed): its neighbours take each
+whole row (share w = 0 for it), as for a static obstacle.
+
 Report: ``info`` carries ``intervention_mps`` (N,) = |u_out - u_nominal| per drone, m/s,
 pair and active-row counts, ``neighbour_rows`` (N,) (pair rows per drone), the solver
 used and its residuals, ``routes`` (the traffic mode) and ``on_route`` (drones flying a
@@ -88,6 +93,7 @@ from skysim.safety.deadlock import DeadlockResolver
 from skysim.safety.fence_box import fence_box, landing_floor
 from skysim.safety.route_builder import RouteBuilder, start_routes
 from skysim.safety.routes import RoutePlan
+from skysim.safety.uncertainty import grown_pairs, uncertainty_of
 from skysim.types import FilterResult, SwarmState
 
 SHARE_EPS_MPS = 0.05
@@ -99,7 +105,8 @@ ACTIVE_EPS_MPS = 1e-6
 @dataclass(frozen=True)
 class CbfProblem:
     """The barrier rows of one tick. pairs: i, j (P,) int; normal: (P, 3) unit n_ij;
-    b: (P,) m/s, the right-hand side of (1); lo, hi: (N, 3) m/s, the box (2)."""
+    b: (P,) m/s, the right-hand side of (1); lo, hi: (N, 3) m/s, the box (2); fixed: (N,)
+    bool, drones held at rest (uncertain), or None."""
 
     i: np.ndarray
     j: np.ndarray
@@ -107,6 +114,7 @@ class CbfProblem:
     b: np.ndarray
     lo: np.ndarray
     hi: np.ndarray
+    fixed: np.ndarray | None = None
 
 
 def min_sensing_radius(r_safe: float, v_max: float, dt: float, gamma: float) -> float:
@@ -115,11 +123,19 @@ def min_sensing_radius(r_safe: float, v_max: float, dt: float, gamma: float) -> 
 
 
 def barrier_problem(p: np.ndarray, dt: float, apf: ApfParams, cbf: CbfParams,
-                    fence: Geofence, floor: np.ndarray | None = None) -> CbfProblem:
+                    fence: Geofence, floor: np.ndarray | None = None,
+                    uncertainty: np.ndarray | None = None) -> CbfProblem:
     """Rows (1) and box (2) for positions p (N, 3) m at period dt s; floor: (N,) m, each
-    drone's lower z face (default z_min; the ground for landing drones)."""
-    r_safe = apf.r_min + cbf.margin_m
-    i, j = candidate_pairs(p, cbf.sensing_radius_m)
+    drone's lower z face (default z_min; the ground for landing drones); uncertainty: (N,)
+    m or None (see the module docstring)."""
+    r_safe: float | np.ndarray = apf.r_min + cbf.margin_m
+    fixed = None
+    if uncertainty is None:
+        i, j = candidate_pairs(p, cbf.sensing_radius_m)
+    else:
+        i, j, _ = grown_pairs(p, cbf.sensing_radius_m, uncertainty)
+        r_safe = r_safe + uncertainty[i] + uncertainty[j]
+        fixed = uncertainty > 0
     diff = p[i] - p[j]
     d = row_norms(diff)
     coincident = d < 1e-9
@@ -128,8 +144,11 @@ def barrier_problem(p: np.ndarray, dt: float, apf: ApfParams, cbf: CbfParams,
     b = np.maximum(cbf.gamma * (d - r_safe) / dt, -apf.v_max)
     binding = b < 2.0 * apf.v_max
     lo, hi = fence_box(p, dt, apf.v_max, cbf.geofence_gamma, fence, floor)
+    if fixed is not None:
+        binding &= ~(fixed[i] & fixed[j])  # two drones at rest: nothing to decide
+        lo[fixed] = hi[fixed] = 0.0
     return CbfProblem(i[binding], j[binding], (diff / d_safe[:, None])[binding], b[binding],
-                      lo, hi)
+                      lo, hi, fixed)
 
 
 def split_rows(problem: CbfProblem, nominal: np.ndarray | None = None
@@ -149,27 +168,37 @@ def split_rows(problem: CbfProblem, nominal: np.ndarray | None = None
         close_i = np.maximum(0.0, -np.einsum("pk,pk->p", problem.normal, nominal[problem.i]))
         close_j = np.maximum(0.0, np.einsum("pk,pk->p", problem.normal, nominal[problem.j]))
         share = (close_i + SHARE_EPS_MPS) / (close_i + close_j + 2.0 * SHARE_EPS_MPS)
+    fixed = problem.fixed
+    if fixed is not None:  # a drone at rest keeps no share: its neighbour takes it all
+        share = np.where(fixed[problem.i], 0.0, np.where(fixed[problem.j], 1.0, share))
     c = -np.concatenate([share, 1.0 - share]) * np.tile(problem.b, 2)
+    if fixed is not None:
+        moving = ~fixed[owner]
+        owner, a, c = owner[moving], a[moving], c[moving]
     return owner, a, c
 
 
 def cbf_velocities(positions: Any, nominal: Any, dt: float, apf: ApfParams,
                    cbf: CbfParams, fence: Geofence, solver: str = "decentralised",
-                   floor: np.ndarray | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+                   floor: np.ndarray | None = None, uncertainty: np.ndarray | None = None
+                   ) -> tuple[np.ndarray, dict[str, Any]]:
     """The filter's maths: safe velocities (N, 3) m/s closest to ``nominal`` (N, 3) m/s.
 
-    positions: (N, 3) m, world; solver: "decentralised" or "osqp"; floor: (N,) m, as in
-    `barrier_problem`. Returns (u, info).
+    positions: (N, 3) m, world; solver: "decentralised" or "osqp"; floor: (N,) m and
+    uncertainty: (N,) m or None, as in `barrier_problem`. Returns (u, info).
     """
     p, u0 = check_inputs(positions, nominal)
-    problem = barrier_problem(p, dt, apf, cbf, fence, floor)
+    problem = barrier_problem(p, dt, apf, cbf, fence, floor, uncertainty)
+    if problem.fixed is not None:
+        u0 = u0.copy()
+        u0[problem.fixed] = 0.0
     u: np.ndarray | None = None
     info: dict[str, Any] = {"solver": solver, "solver_failed": False}
     owner, a, c = split_rows(problem, u0)
     rows_per_drone = np.bincount(owner, minlength=p.shape[0])
     if solver == "osqp" and problem.i.size:  # without pair rows the box answer is exact
         u, extra = solve_osqp(u0, problem.i, problem.j, problem.normal, -problem.b,
-                              problem.lo, problem.hi, apf.v_max)
+                              problem.lo, problem.hi, apf.v_max, problem.fixed)
         info.update(extra, solver_failed=u is None)
     if u is None:
         u, extra = solve_decentralised(u0, owner, a, c, problem.lo, problem.hi, apf.v_max,
@@ -234,8 +263,10 @@ class CbfFilter:
         nominal, _ = attraction(p, g, _clamped(self.apf))
         on_route = self._route(p, g, nominal, dt)
         biased = self.deadlock.bias(p, g, nominal) if self.cbf.deadlock else nominal
+        uncertainty = uncertainty_of(state)
         u, info = cbf_velocities(p, biased, dt, self.apf, self.cbf, self.fence,
-                                 self.solver_for(p.shape[0]), landing_floor(g, self.fence))
+                                 self.solver_for(p.shape[0]), landing_floor(g, self.fence),
+                                 uncertainty)
         change = row_norms(u - nominal)
         if self.cbf.deadlock:
             info.update(self.deadlock.update(p, g, nominal, u, dt,
@@ -244,6 +275,8 @@ class CbfFilter:
                 self.deadlock.blocked_s[:] = 0.0  # the plan, not the resolver, steers
             else:
                 self.deadlock.blocked_s[on_route] = 0.0  # holding while a plan is made
+            if uncertainty is not None:
+                self.deadlock.blocked_s[uncertainty > 0] = 0.0  # held on purpose
         info["intervention_mps"] = change
         info.update(on_route=int(on_route.sum()), routes=self.route_note)
         return FilterResult(u, change > ACTIVE_EPS_MPS, info)

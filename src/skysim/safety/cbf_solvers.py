@@ -140,10 +140,13 @@ def speed_polytope_rows(u0: np.ndarray, v_max: float
 
 
 def solve_osqp(u0: np.ndarray, pair_i: np.ndarray, pair_j: np.ndarray, normal: np.ndarray,
-               rel_c: np.ndarray, lo: np.ndarray, hi: np.ndarray, v_max: float
-               ) -> tuple[np.ndarray | None, dict[str, Any]]:
+               rel_c: np.ndarray, lo: np.ndarray, hi: np.ndarray, v_max: float,
+               fixed: np.ndarray | None = None) -> tuple[np.ndarray | None, dict[str, Any]]:
     """The centralised QP: min |u - u0|^2 s.t. normal_p . (u_i - u_j) >= rel_c_p, the box,
-    and `speed_polytope_rows`. Returns (u (N, 3) m/s or None if OSQP failed, info)."""
+    and `speed_polytope_rows`; fixed: (N,) bool, drones whose box is closed at 0 (their
+    answer is set to exactly 0 before the certificate, which OSQP's tolerance would
+    otherwise turn into a zero scale for everyone). Returns (u (N, 3) m/s or None if OSQP
+    failed, info)."""
     import osqp
     from scipy import sparse
 
@@ -168,6 +171,8 @@ def solve_osqp(u0: np.ndarray, pair_i: np.ndarray, pair_j: np.ndarray, normal: n
     if result.x is None or "solved" not in status.lower() or "inaccurate" in status.lower():
         return None, {"osqp_status": status}
     x = np.asarray(result.x, dtype=np.float64)
+    if fixed is not None:
+        x.reshape(n, 3)[fixed] = 0.0
     values = A @ x
     s = _global_scale(values, np.minimum(lower, 0.0), np.maximum(upper, 0.0))
     return (x * s).reshape(n, 3), {"osqp_status": status, "osqp_iter": int(result.info.iter),
