@@ -98,17 +98,24 @@ def add_run(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--no-plots", action="store_true", help="skip PNG figures and GIF")
     parser.add_argument("--no-gif", action="store_true", help="skip the animated GIF")
     parser.add_argument("--json", action="store_true", help="print metrics.json to stdout")
+    parser.add_argument("--memory-drone-ticks", type=int, metavar="N",
+                        help="keep every tick in memory up to N ticks x drones (default "
+                             "2000000); beyond, trajectory.csv and the figures use a copy "
+                             "thinned in time, metrics cover every tick")
     parser.set_defaults(handler=handle_run)
 
 
 def handle_run(args: argparse.Namespace) -> int:
     from skysim.control.session import describe_outcome
-    from skysim.run import fly_and_report
+    from skysim.run import MEMORY_DRONE_TICKS, fly_and_report
 
     scenario = _scenario(args)
     config = config_from_args(args)
     positions, n = _swarm(args, config, scenario.drones)
     out = Path(args.out or Path("runs") / slugify(scenario.name))
+    memory = MEMORY_DRONE_TICKS if args.memory_drone_ticks is None else args.memory_drone_ticks
+    if memory < 2:
+        raise InvalidInput(f"--memory-drone-ticks must be at least 2, got {memory}")
     quiet = args.json
     say = (lambda line: print(line, file=sys.stderr)) if quiet else print
     if len(scenario.steps) > 1:
@@ -119,7 +126,8 @@ def handle_run(args: argparse.Namespace) -> int:
                             gif=not (args.no_gif or args.no_plots),
                             title=scenario.name if len(scenario.steps) > 1 else None,
                             progress=say if len(scenario.steps) > 1 else None,
-                            heartbeat=lambda line: print(line, file=sys.stderr))
+                            heartbeat=lambda line: print(line, file=sys.stderr),
+                            max_drone_ticks=memory)
     metrics = result.metrics
     safety = (f"d_min {_metres(metrics['d_min_m'], n)} · v_peak "
               f"{metrics['v_peak_mps']:.2f} m/s · collisions {metrics['collisions']}")

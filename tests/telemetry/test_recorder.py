@@ -1,4 +1,4 @@
-"""MemoryRecorder, MultiRecorder and Recording: shapes, growth, snapshots."""
+"""MemoryRecorder, RollingRecorder, MultiRecorder and Recording: shapes, growth, snapshots."""
 
 import math
 
@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from skysim.errors import InvalidInput
-from skysim.telemetry import MemoryRecorder, MultiRecorder, Recording
+from skysim.telemetry import MemoryRecorder, MultiRecorder, Recording, RollingRecorder
 from skysim.types import Event, SwarmState
 
 
@@ -102,3 +102,48 @@ def test_from_arrays_fills_defaults():
     assert rec.n == 2 and rec.ticks == 5 and not rec.active.any()
     with pytest.raises(InvalidInput):
         Recording.from_arrays(times, np.zeros((4, 2, 3)))
+
+
+def test_rolling_recorder_keeps_the_latest_window_in_order():
+    recorder = RollingRecorder(5, max_events=2)
+    events = [Event(0.05 * k, "note", str(k)) for k in range(4)]
+    for k in range(13):
+        _tick(recorder, k, events=events[k:k + 1] if k < 4 else ())
+    rec = recorder.recording()
+    assert rec.ticks == 5 and recorder.ticks == 13 and recorder.dropped_ticks == 8
+    np.testing.assert_allclose(rec.times, np.arange(8, 13) * 0.05)
+    assert rec.positions[:, 0, 0].tolist() == [8.0, 9.0, 10.0, 11.0, 12.0]
+    assert rec.filter_ms.tolist() == [4.0, 4.5, 5.0, 5.5, 6.0]
+    assert [e.message for e in rec.events] == ["2", "3"] and recorder.dropped_events == 2
+    _tick(recorder, 13)
+    assert rec.positions[0, 0, 0] == 8.0  # a copy: later ticks do not alter it
+    assert recorder.recording().positions[0, 0, 0] == 9.0
+
+
+def test_rolling_recorder_before_the_window_fills_and_empty():
+    assert RollingRecorder(4).recording().ticks == 0
+    recorder = RollingRecorder(1000)
+    for k in range(3):
+        _tick(recorder, k)
+    rec = recorder.recording()
+    assert rec.ticks == 3 and rec.positions[:, 0, 0].tolist() == [0.0, 1.0, 2.0]
+    assert recorder.dropped_ticks == 0 and recorder.dropped_events == 0
+
+
+def test_rolling_window_in_drone_ticks_is_fixed_by_the_first_tick():
+    recorder = RollingRecorder(max_drone_ticks=20, dtype=np.float32)
+    for k in range(3000):  # the buffers grow by doubling up to the window, then stay
+        _tick(recorder, k, n=4)
+    rec = recorder.recording()
+    assert rec.ticks == 5 and rec.positions.dtype == np.float32
+    assert rec.times[-1] == pytest.approx(2999 * 0.05)
+    with pytest.raises(InvalidInput, match="4"):
+        _tick(recorder, 1, n=3)
+
+
+@pytest.mark.parametrize("kwargs", [{"max_ticks": 0}, {"max_drone_ticks": -5},
+                                    {"max_ticks": 3, "max_drone_ticks": 30},
+                                    {"max_ticks": 2.5}])
+def test_rolling_recorder_refuses_bad_windows(kwargs):
+    with pytest.raises(InvalidInput, match="max_"):
+        RollingRecorder(**kwargs)

@@ -6,6 +6,7 @@ import it when called.
 
 from skysim.telemetry.metrics import (
     PLAN_EVENTS,
+    MetricsAccumulator,
     collision_pairs,
     compute_metrics,
     convergence_time,
@@ -14,7 +15,13 @@ from skysim.telemetry.metrics import (
     speed_series,
 )
 from skysim.telemetry.plots import plots_available
-from skysim.telemetry.recorder import MemoryRecorder, MultiRecorder, Recorder, Recording
+from skysim.telemetry.recorder import (
+    MemoryRecorder,
+    MultiRecorder,
+    Recorder,
+    Recording,
+    RollingRecorder,
+)
 from skysim.telemetry.report import (
     CSV_HEADER,
     read_trajectory_csv,
@@ -23,14 +30,18 @@ from skysim.telemetry.report import (
     write_report,
     write_trajectory_csv,
 )
+from skysim.telemetry.thinning import ThinningRecorder
 
 __all__ = [
     "CSV_HEADER",
     "PLAN_EVENTS",
     "MemoryRecorder",
+    "MetricsAccumulator",
     "MultiRecorder",
     "Recorder",
     "Recording",
+    "RollingRecorder",
+    "ThinningRecorder",
     "collision_pairs",
     "compute_metrics",
     "convergence_time",

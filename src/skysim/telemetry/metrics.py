@@ -1,6 +1,9 @@
 """Metrics of a run (the paper's Section 3.2): separation, speed, convergence, latency.
 
-Pure functions over a `Recording`'s arrays. Definitions (all SI, world frame):
+`compute_metrics` measures a `Recording`; `MetricsAccumulator` measures the same run fed
+chunk by chunk (a long run's ticks as they are flown), with the same numbers, in memory
+that grows by ~41 B per tick whatever N (the per-tick series are in
+`skysim.telemetry.series`). Definitions (all SI, world frame):
 
 - landed: a drone at z <= LANDED_HEIGHT_M is on the ground (started there, or landed).
   The ground is no fence violation (no metric judges the fence: the guard and the filters
@@ -24,133 +27,34 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from skysim.config import ApfParams, SimParams
 from skysim.errors import InvalidInput
-from skysim.telemetry.recorder import Recording
-from skysim.types import Event
+from skysim.telemetry.quantiles import Distribution
+from skysim.telemetry.recorder import MemoryRecorder, Recording
+from skysim.telemetry.series import (
+    LANDED_HEIGHT_M,
+    collision_pairs,
+    convergence_time,
+    intervention_series,
+    landed_mask,
+    min_distance_series,
+    settle_time,
+    speed_series,
+    within_tolerance,
+)
+from skysim.types import Event, SwarmState
+
+__all__ = ["CHUNK_DRONE_TICKS", "LANDED_HEIGHT_M", "PLAN_EVENTS", "MetricsAccumulator",
+           "collision_pairs", "compute_metrics", "convergence_time", "intervention_series",
+           "landed_mask", "min_distance_series", "plan_events", "segment_metrics",
+           "speed_series"]
 
 PLAN_EVENTS = ("plan_applied", "plan_rejected", "plan_failed")
 """Event kinds that start a segment."""
-LANDED_HEIGHT_M = 0.02
-"""A drone whose centre is at or below this height is on the ground, m."""
-
-_PAIRWISE_MAX_N = 200  # above this a KD-tree per tick beats all-pairs differences
-_CHUNK_ELEMENTS = 4_000_000  # bound on the (ticks, pairs, 3) temporary
+CHUNK_DRONE_TICKS = 250_000
+"""Drone-ticks measured at a time (a buffered chunk is ~25 MB at float64)."""
 _LISTED_PAIRS = 50  # metrics.json lists at most this many colliding pairs
-
-
-def landed_mask(positions: np.ndarray) -> np.ndarray:
-    """positions: (T, N, 3) m. Returns (T, N) bool, drones on the ground (z <= 0.02 m)."""
-    return np.asarray(positions)[..., 2] <= LANDED_HEIGHT_M
-
-
-def min_distance_series(positions: np.ndarray, landed: np.ndarray | None = None
-                        ) -> np.ndarray:
-    """positions: (T, N, 3) m. Returns (T,) m, the minimum inter-agent distance per tick
-    (inf where N < 2). landed: (T, N) bool, if given: pairs of two landed drones are left
-    out (inf where no other pair is left)."""
-    positions = np.asarray(positions, dtype=np.float64)
-    ticks, n = positions.shape[:2]
-    if n < 2:
-        return np.full(ticks, math.inf)
-    if n <= _PAIRWISE_MAX_N:
-        i, j = np.triu_indices(n, 1)
-        step = max(1, _CHUNK_ELEMENTS // (3 * i.size))
-        out = np.empty(ticks)
-        for start in range(0, ticks, step):
-            chunk = positions[start:start + step]
-            diff = chunk[:, i] - chunk[:, j]
-            squared = np.einsum("tpk,tpk->tp", diff, diff)
-            if landed is not None:
-                parked = landed[start:start + step]
-                squared[parked[:, i] & parked[:, j]] = math.inf
-            out[start:start + step] = np.sqrt(squared.min(axis=1))
-        return out
-    if landed is None:  # k=2: the nearest neighbour other than the point itself.
-        return np.array([cKDTree(p).query(p, k=2)[0][:, 1].min() for p in positions])
-    return np.array([_airborne_min_distance(p, down) for p, down in zip(positions, landed,
-                                                                         strict=True)])
-
-
-def _airborne_min_distance(p: np.ndarray, landed: np.ndarray) -> float:
-    """Smallest distance, m, between drones p (N, 3) m of which one at least is airborne
-    (landed: (N,) bool): among the airborne, and from each landed one to the airborne."""
-    air = p[~landed]
-    if len(air) == 0:
-        return math.inf
-    tree = cKDTree(air)
-    best = tree.query(air, k=2)[0][:, 1].min() if len(air) > 1 else math.inf
-    if landed.any():
-        best = min(best, tree.query(p[landed], k=1)[0].min())
-    return float(best)
-
-
-def intervention_series(recording: Recording, apf: ApfParams | None = None) -> np.ndarray:
-    """(T, N) m/s: how much the filter changed each drone's command each tick,
-    |u_sent - u_nominal|, with u_nominal = sat(Kp (goal - p), v_max) the APF attraction
-    (every filter's nominal) at the state the filter saw: the previous tick's positions
-    (tick 0 uses its own, the start not being recorded). Includes any deadlock bias."""
-    apf = apf or ApfParams()
-    if recording.ticks == 0:
-        return np.zeros((0, recording.n))
-    seen = np.concatenate([recording.positions[:1], recording.positions[:-1]])
-    nominal = apf.kp * (recording.goals - seen)
-    speed = np.linalg.norm(nominal, axis=-1, keepdims=True)
-    nominal *= apf.v_max / np.maximum(speed, apf.v_max)
-    return np.linalg.norm(recording.commands - nominal, axis=-1)
-
-
-def speed_series(velocities: np.ndarray) -> np.ndarray:
-    """velocities: (T, N, 3) m/s. Returns (T, N) m/s, each drone's speed per tick."""
-    return np.linalg.norm(np.asarray(velocities, dtype=np.float64), axis=-1)
-
-
-def collision_pairs(positions: np.ndarray, distance: float,
-                    min_distances: np.ndarray | None = None,
-                    landed: np.ndarray | None = None) -> set[tuple[int, int]]:
-    """positions: (T, N, 3) m; distance: m. Returns every pair (i, j), i < j, whose centre
-    distance was strictly below ``distance`` at some tick, leaving out pairs of two landed
-    drones where landed (T, N) bool is given. ``min_distances`` (T,) m is
-    `min_distance_series(positions, landed)` if already known (only ticks below are
-    searched)."""
-    positions = np.asarray(positions, dtype=np.float64)
-    if positions.shape[1] < 2:
-        return set()
-    d_min = (min_distance_series(positions, landed) if min_distances is None
-             else min_distances)
-    pairs: set[tuple[int, int]] = set()
-    for tick in np.flatnonzero(d_min < distance):
-        p = positions[tick]
-        found = cKDTree(p).query_pairs(distance, output_type="ndarray")
-        close = np.linalg.norm(p[found[:, 0]] - p[found[:, 1]], axis=1) < distance
-        if landed is not None:
-            close &= ~(landed[tick, found[:, 0]] & landed[tick, found[:, 1]])
-        pairs.update((int(a), int(b)) for a, b in found[close])
-    return pairs
-
-
-def convergence_time(times: np.ndarray, positions: np.ndarray, goals: np.ndarray,
-                     tolerance: float, start_time: float,
-                     end_time: float = math.inf) -> float | None:
-    """Seconds from ``start_time`` until every drone is within ``tolerance`` m of its goal
-    and stays so for every tick in [start_time, end_time); None if that never happens
-    (including when the window holds no tick). times: (T,) s; positions: (T, N, 3) m;
-    goals: (T, N, 3) or (N, 3) m."""
-    times = np.asarray(times, dtype=np.float64)
-    window = np.flatnonzero((times >= start_time) & (times < end_time))
-    if window.size == 0:
-        return None
-    goals = np.asarray(goals, dtype=np.float64)
-    goals = goals[window] if goals.ndim == 3 else goals
-    error = np.linalg.norm(np.asarray(positions)[window] - goals, axis=-1)
-    inside = (error <= tolerance).all(axis=1)
-    if not inside[-1]:
-        return None
-    outside = np.flatnonzero(~inside)
-    first = 0 if outside.size == 0 else int(outside[-1]) + 1
-    return float(times[window[first]] - start_time)
 
 
 def plan_events(events: Sequence[Event]) -> list[Event]:
@@ -178,44 +82,130 @@ def compute_metrics(recording: Recording, sim: SimParams | None = None,
     None if not converged); limits (the r_min_m, v_max_mps, collision_distance_m and
     goal_tolerance_m these were judged against).
     """
-    sim, apf = sim or SimParams(), apf or ApfParams()
     if recording.ticks == 0:
         raise InvalidInput("cannot compute metrics of an empty recording (no ticks)")
-    times = recording.times
-    landed = landed_mask(recording.positions)
-    d_min = min_distance_series(recording.positions, landed)
-    speeds = speed_series(recording.velocities)
-    pairs = collision_pairs(recording.positions, sim.collision_distance_m, d_min, landed)
-    segments = segment_metrics(recording, sim.goal_tolerance_m, d_min, speeds)
-    worst = int(np.argmin(d_min))
-    latencies = [float(e.data["latency_s"]) for e in plan_events(recording.events)
-                 if _is_number(e.data.get("latency_s"))]
-    final_error = np.linalg.norm(recording.positions[-1] - recording.goals[-1], axis=-1)
-    return {
-        "drones": recording.n,
-        "ticks": recording.ticks,
-        "duration_s": float(times[-1] - times[0]),
-        "rate_hz": _finite(1.0 / recording.dt),
-        "d_min_m": _finite(d_min[worst]),
-        "d_min_time_s": _finite(times[worst]) if math.isfinite(d_min[worst]) else None,
-        "v_peak_mps": _finite(speeds.max()),
-        "v_mean_peak_mps": _finite(speeds.mean(axis=1).max()),
-        "collisions": len(pairs),
-        "collision_pairs": [list(p) for p in sorted(pairs)[:_LISTED_PAIRS]],
-        "below_r_min_s": float(_tick_periods(times)[d_min < apf.r_min].sum()),
-        "active_fraction": float(np.asarray(recording.active).mean()),
-        "intervention_mps": _mean_percentiles(intervention_series(recording, apf)),
-        "final_error_m": {"max": _finite(final_error.max()),
-                          "mean": _finite(final_error.mean())},
-        "filter_ms": _percentiles(recording.filter_ms),
-        "planner_latency_s": latencies[-1] if latencies else None,
-        "planner_latencies_s": latencies,
-        "segments": segments,
-        "limits": {"r_min_m": apf.r_min, "v_max_mps": apf.v_max,
-                   "collision_distance_m": sim.collision_distance_m,
-                   "goal_tolerance_m": sim.goal_tolerance_m},
-        **_convergence(recording, sim.goal_tolerance_m, segments),
-    }
+    accumulator = MetricsAccumulator(sim, apf)
+    accumulator.add(recording)
+    return accumulator.metrics()
+
+
+class MetricsAccumulator:
+    """`compute_metrics` of a run fed in order, tick by tick (``record``, a `Recorder`) or
+    a `Recording` at a time (``add``, each continuing the ticks before), measured in
+    chunks of `CHUNK_DRONE_TICKS`: ``metrics()`` gives the same numbers as
+    `compute_metrics` of the whole run.
+
+    Memory: six numbers per tick (41 B, any N: times, d_min, fastest and mean speed,
+    settled, filter_ms; the segments need them), the plan events, the colliding pairs and
+    the intervention values: all of them up to ``exact_values`` drone-ticks (None: no
+    limit), then a ~1 MB histogram whose p50/p99 are within 0.01 % (`Distribution`).
+    """
+
+    def __init__(self, sim: SimParams | None = None, apf: ApfParams | None = None, *,
+                 exact_values: int | None = None) -> None:
+        self.sim, self.apf = sim or SimParams(), apf or ApfParams()
+        self.ticks = 0
+        self._n: int | None = None
+        self._series: list[tuple[np.ndarray, ...]] = []
+        self._events: list[Event] = []
+        self._pairs: set[tuple[int, int]] = set()
+        self._active = 0
+        self._intervention = Distribution(exact_values)
+        self._previous: np.ndarray | None = None  # positions (N, 3) m of the last tick
+        self._final_error = np.zeros(0)
+        self._chunk: MemoryRecorder | None = None  # ticks taken, not yet measured
+
+    def record(self, t: float, state: SwarmState, goals: np.ndarray, cmds: np.ndarray,
+               events: Sequence[Event] = (), active: np.ndarray | None = None,
+               filter_ms: float = math.nan) -> None:
+        """Take one tick (shapes as in `Recorder.record`); measured once a chunk is full."""
+        chunk_ticks = max(1, CHUNK_DRONE_TICKS // max(1, state.n))
+        if self._chunk is None:
+            self._chunk = MemoryRecorder(capacity=chunk_ticks)
+        self._chunk.record(t, state, goals, cmds, events, active, filter_ms)
+        if self._chunk.ticks >= chunk_ticks:
+            self._flush()
+
+    def add(self, recording: Recording) -> None:
+        """Measure the ticks of ``recording``, which follow those already taken."""
+        self._flush()
+        self._take(recording)
+
+    def metrics(self) -> dict[str, Any]:
+        """The metrics of every tick taken so far, as `compute_metrics` (keys there)."""
+        self._flush()
+        if self.ticks == 0:
+            raise InvalidInput("cannot compute metrics of an empty recording (no ticks)")
+        sim, apf = self.sim, self.apf
+        times, d_min, v_max, v_mean, settled, filter_ms = (
+            np.concatenate(series) for series in zip(*self._series, strict=True))
+        events = plan_events(self._events)
+        segments = _segments(times, settled, d_min, v_max, events)
+        worst = int(np.argmin(d_min))
+        latencies = [float(e.data["latency_s"]) for e in events
+                     if _is_number(e.data.get("latency_s"))]
+        final_error = self._final_error
+        return {
+            "drones": self._n,
+            "ticks": self.ticks,
+            "duration_s": float(times[-1] - times[0]),
+            "rate_hz": _finite(1.0 / _median_dt(times)),
+            "d_min_m": _finite(d_min[worst]),
+            "d_min_time_s": _finite(times[worst]) if math.isfinite(d_min[worst]) else None,
+            "v_peak_mps": _finite(v_max.max()),
+            "v_mean_peak_mps": _finite(v_mean.max()),
+            "collisions": len(self._pairs),
+            "collision_pairs": [list(p) for p in sorted(self._pairs)[:_LISTED_PAIRS]],
+            "below_r_min_s": float(_tick_periods(times)[d_min < apf.r_min].sum()),
+            "active_fraction": self._active / (self.ticks * self._n),
+            "intervention_mps": self._intervention.summary(),
+            "final_error_m": {"max": _finite(final_error.max()),
+                              "mean": _finite(final_error.mean())},
+            "filter_ms": _percentiles(filter_ms),
+            "planner_latency_s": latencies[-1] if latencies else None,
+            "planner_latencies_s": latencies,
+            "segments": segments,
+            "limits": {"r_min_m": apf.r_min, "v_max_mps": apf.v_max,
+                       "collision_distance_m": sim.collision_distance_m,
+                       "goal_tolerance_m": sim.goal_tolerance_m},
+            **_convergence(times, settled, segments),
+        }
+
+    def _flush(self) -> None:
+        if self._chunk is not None:
+            chunk, self._chunk = self._chunk, None
+            self._take(chunk.recording())
+
+    def _take(self, recording: Recording) -> None:
+        self._events.extend(e for e in recording.events if e.kind in PLAN_EVENTS)
+        if recording.ticks == 0:
+            return
+        if self._n is None:
+            self._n = recording.n
+        elif recording.n != self._n:
+            raise InvalidInput(f"metrics got {recording.n} drones, but the run started "
+                               f"with {self._n}")
+        step = max(1, CHUNK_DRONE_TICKS // max(1, self._n))
+        for start in range(0, recording.ticks, step):
+            self._measure(_span(recording, slice(start, start + step)))
+
+    def _measure(self, chunk: Recording) -> None:
+        """Fold the ticks of ``chunk`` (a few, in order) into the running numbers."""
+        positions = chunk.positions
+        landed = landed_mask(positions)
+        d_min = min_distance_series(positions, landed)
+        speeds = speed_series(chunk.velocities)
+        self._pairs |= collision_pairs(positions, self.sim.collision_distance_m, d_min,
+                                       landed)
+        settled = within_tolerance(positions, chunk.goals, self.sim.goal_tolerance_m)
+        self._series.append((np.array(chunk.times, np.float64), d_min, speeds.max(axis=1),
+                             speeds.mean(axis=1), settled,
+                             np.array(chunk.filter_ms, np.float64)))
+        self._active += int(np.count_nonzero(chunk.active))
+        self._intervention.add(intervention_series(chunk, self.apf, self._previous))
+        self._previous = np.array(positions[-1])
+        self._final_error = np.linalg.norm(positions[-1] - chunk.goals[-1], axis=-1)
+        self.ticks += chunk.ticks
 
 
 def segment_metrics(recording: Recording, tolerance: float, d_min: np.ndarray,
@@ -225,16 +215,22 @@ def segment_metrics(recording: Recording, tolerance: float, d_min: np.ndarray,
     d_min_m, v_peak_mps. d_min: (T,) m; speeds: (T, N) m/s. Separation and speed are over
     the segment's own span; convergence is judged until the next "plan_applied" (a rejected
     or failed plan does not change the goals, so the flight it interrupts goes on)."""
-    times = recording.times
-    events = plan_events(recording.events)
+    settled = within_tolerance(recording.positions, recording.goals, tolerance)
+    return _segments(recording.times, settled, d_min, np.asarray(speeds).max(axis=1),
+                     plan_events(recording.events))
+
+
+def _segments(times: np.ndarray, settled: np.ndarray, d_min: np.ndarray,
+              v_max: np.ndarray, events: Sequence[Event]) -> list[dict[str, Any]]:
+    """`segment_metrics` from the per-tick series: times (T,) s, settled (T,) bool, d_min
+    (T,) m, v_max (T,) m/s (the fastest drone), and the plan events in time order."""
     out = []
     for k, event in enumerate(events):
         end = events[k + 1].time_s if k + 1 < len(events) else math.inf
         goals_end = next((e.time_s for e in events[k + 1:] if e.kind == "plan_applied"),
                          math.inf)
         span = (times >= event.time_s) & (times < end)
-        settle = convergence_time(times, recording.positions, recording.goals, tolerance,
-                                  event.time_s, goals_end)
+        settle = settle_time(times, settled, event.time_s, goals_end)
         out.append({
             "command": str(event.data.get("command", event.message)),
             "outcome": event.kind.removeprefix("plan_"),
@@ -246,22 +242,34 @@ def segment_metrics(recording: Recording, tolerance: float, d_min: np.ndarray,
             "converged": settle is not None,
             "convergence_time_s": settle,
             "d_min_m": _finite(d_min[span].min()) if span.any() else None,
-            "v_peak_mps": _finite(speeds[span].max()) if span.any() else None,
+            "v_peak_mps": _finite(v_max[span].max()) if span.any() else None,
         })
     return out
 
 
-def _convergence(recording: Recording, tolerance: float,
+def _convergence(times: np.ndarray, settled: np.ndarray,
                  segments: list[dict[str, Any]]) -> dict[str, Any]:
     applied = [s for s in segments if s["outcome"] == "applied"] or segments
     if applied:
         settle = applied[-1]["convergence_time_s"]
     else:
-        settle = convergence_time(recording.times, recording.positions, recording.goals,
-                                  tolerance, float(recording.times[0]))
+        settle = settle_time(times, settled, float(times[0]))
     converged = all(s["converged"] for s in segments) if segments else settle is not None
     return {"converged": bool(converged and settle is not None),
             "convergence_time_s": settle}
+
+
+def _span(recording: Recording, rows: slice) -> Recording:
+    """The ticks ``rows`` of ``recording`` (views), with no events."""
+    return Recording(recording.times[rows], recording.positions[rows],
+                     recording.velocities[rows], recording.goals[rows],
+                     recording.commands[rows], recording.active[rows],
+                     recording.filter_ms[rows])
+
+
+def _median_dt(times: np.ndarray) -> float:
+    """Median control period, s (NaN with fewer than two ticks), as `Recording.dt`."""
+    return float(np.median(np.diff(times))) if times.size > 1 else math.nan
 
 
 def _tick_periods(times: np.ndarray) -> np.ndarray:
@@ -279,10 +287,6 @@ def _percentiles(values: np.ndarray) -> dict[str, float | None]:
         return {"p50": None, "p99": None, "max": None}
     p50, p99 = np.percentile(values, [50, 99])
     return {"p50": float(p50), "p99": float(p99), "max": float(values.max())}
-
-
-def _mean_percentiles(values: np.ndarray) -> dict[str, float | None]:
-    return {"mean": _finite(values.mean()) if values.size else None, **_percentiles(values)}
 
 
 def _is_number(value: Any) -> bool:

@@ -24,7 +24,8 @@ _ROWS_PER_CHUNK = 20_000
 MAX_CSV_ROWS = 1_000_000
 """trajectory.csv is thinned in time beyond this many rows (about 130 MB).
 
-The full-rate record stays in memory for metrics and figures."""
+The figures use every tick of the recording given (`skysim run` gives a copy thinned in
+time beyond `skysim.run.MEMORY_DRONE_TICKS`)."""
 TITLE_CHARS = 52
 """Longer command texts are shortened in figure titles so they fit the figure."""
 FIGURES = ("formation.png", "distances.png", "velocity.png", "intervention.png")
@@ -112,7 +113,9 @@ def write_report(out_dir: str | Path, recording: Recording, metrics: Mapping[str
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     stride = csv_stride(recording)
-    metrics = {**metrics, "trajectory_csv_stride_ticks": stride}
+    thinned = metrics.get("memory")  # a long run's recording is a thinned copy (run.py)
+    kept = thinned.get("recording_stride_ticks", 1) if isinstance(thinned, Mapping) else 1
+    metrics = {**metrics, "trajectory_csv_stride_ticks": stride * kept}
     written = [write_metrics_json(out / "metrics.json", metrics),
                write_trajectory_csv(out / "trajectory.csv", recording, stride),
                write_events_json(out / "events.json", recording)]
