@@ -36,3 +36,14 @@ def test_a_newer_command_supersedes_the_one_flying():
     kinds = [e["kind"] for e in link.events]
     assert kinds.count("plan_applied") == 2 and "superseded" in kinds
     bridge.close()
+
+
+def test_commands_given_up_front_fly_one_after_another():
+    start = [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [2.0, 0.0, 1.0]]
+    links: list[FakeLink] = []
+    bridge = Bridge(_fast(Config()), 3,
+                    link_factory=lambda names: links.append(FakeLink(names, start)) or links[-1])
+    outcomes = bridge.serve([LINE, TRIANGLE], once=True)
+    assert [o.outcome for o in outcomes] == ["converged", "converged"]
+    _triangle_ok(links[0].positions)
+    bridge.close()

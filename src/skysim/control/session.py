@@ -87,6 +87,8 @@ class Session:
         self.planner = planner or default_planner
         start = (start_positions(self.n, config.sim, config.geofence, config.seed)
                  if positions is None else _start_positions(positions, self.n))
+        if hasattr(self.backend, "on_event"):  # e.g. the ROS 2 odometry watchdog
+            self.backend.on_event = self.emit
         self.state: SwarmState = self.backend.reset(start)
         self.goals = self.state.positions.copy()
         self.recorder: Recorder = recorder if recorder is not None else MemoryRecorder()

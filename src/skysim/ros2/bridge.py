@@ -23,7 +23,7 @@ from skysim.control.session import CommandOutcome, Session, describe_outcome
 from skysim.ros2.backend import Ros2Backend
 from skysim.safety.base import FILTERS
 from skysim.telemetry.mcap_recorder import to_json
-from skysim.telemetry.recorder import MemoryRecorder, MultiRecorder, Recorder
+from skysim.telemetry.recorder import MultiRecorder, Recorder, RollingRecorder
 from skysim.types import Event, SwarmState
 
 
@@ -56,7 +56,8 @@ class Bridge:
                  names: Sequence[str] | None = None, odom_timeout_s: float = 10.0,
                  attach: Callable[[Session], Recorder] | None = None,
                  progress: Callable[[str], None] | None = None) -> None:
-        self.memory = MemoryRecorder()
+        # Bounded: the latest ~2e6 drone-ticks (~100 MB; ~17 min at N = 100).
+        self.memory = RollingRecorder(max_drone_ticks=2_000_000, dtype=np.float32)
         self.session = Session(config, n, recorder=self.memory, progress=progress)
         # The session was built on the configured backend; move it onto the ROS 2 one
         # (the same three attributes its constructor sets) before the first tick.
@@ -69,12 +70,14 @@ class Bridge:
         if attach is not None:
             extra.append(attach(self.session))
         self.session.recorder = MultiRecorder(self.memory, *extra)
-        self.queue: deque[str] = deque()
+        self.queue: deque[str] = deque()   # arrived on the command topic
+        self.script: deque[str] = deque()  # given up front (``serve(commands)``), in order
         self.use_apf = config.filter != "none"
         safe = self.session.safety if self.use_apf else FILTERS.create("apf", config)
         self._filters = {True: safe, False: FILTERS.create("none", config)}
         self.backend.hooks.append(self._poll)
         self.session.interrupted = lambda: bool(self.queue)  # a newer command flies at once
+        self.backend.on_event = self.session.emit  # odometry watchdog -> events, recording
 
     def _poll(self, backend: Ros2Backend) -> None:
         """After every step: queue new commands, apply a new ``use_apf``."""
@@ -92,12 +95,13 @@ class Bridge:
     def serve(self, commands: Iterable[str] = (), *, once: bool = False,
               should_stop: Callable[[], bool] = lambda: False) -> list[CommandOutcome]:
         """Fly ``commands``, then those that arrive on the command topic, holding the last
-        goals at 20 Hz in between; a command that arrives while another flies supersedes it
-        at the next tick. With ``once`` return when ``commands`` are done."""
-        self.queue.extend(commands)
+        goals at 20 Hz in between; a command that arrives on the topic while another flies
+        supersedes it at the next tick (``commands`` themselves fly one after another).
+        With ``once`` return when ``commands`` are done."""
+        self.script.extend(commands)
         while not should_stop():
-            if self.queue:
-                self.session.command(self.queue.popleft())
+            if self.queue or self.script:
+                self.session.command((self.queue or self.script).popleft())
             elif once:
                 break
             else:
