@@ -6,7 +6,10 @@ assignment, on the spawn grid the swarm starts from.
 For each N the permutation of `skysim.formations.opposite_permutation` is timed (best of
 three) beside scipy's dense `linear_sum_assignment` on the same cost matrix in the same
 process, its cost is checked equal to the dense optimum, and the table gives, per band of
-N, the worst time of each and their ratio. Target: under 10 ms at every N up to 1000.
+N, the worst time of each and their ratio. Target: under 10 ms at every N up to 1000, met
+at all 1000 sizes: ~2 ms at N = 1000 (the greedy lattice matching meets the per-axis
+bound), 3-7 ms at the 41 sizes 535-623 (a part-filled second layer: the drones the
+allowed pairs leave over are matched by shortest augmenting paths), dense 10-40 ms.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """The drone directly opposite: exact against brute force and a dense assignment, on every
-path (symmetric bijection, lattice staircase, dense, sparse)."""
+path (symmetric bijection, lattice staircase, its shortest-path finish, dense, sparse)."""
 
 import itertools
 
@@ -8,7 +8,7 @@ import pytest
 from scipy.optimize import linear_sum_assignment
 from scipy.spatial.distance import cdist
 
-from skysim.formations import opposite, shapes
+from skysim.formations import opposite, shapes, staircase
 from skysim.formations.opposite import opposite_permutation
 from skysim.formations.staircase import staircase_matching
 from skysim.spawn import spawn_grid
@@ -73,17 +73,17 @@ def test_the_lattice_path_is_exact_on_the_spawn_grid(n):
     np.testing.assert_array_equal(opposite_permutation(points), perm)
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", range(12))
 def test_the_lattice_path_is_exact_on_random_partial_lattices(seed):
     rng = np.random.default_rng(seed)
     cells = np.array(list(itertools.product(range(6), range(5), range(3))), float)
     points = cells[rng.choice(len(cells), size=rng.integers(8, 60), replace=False)]
     perm = staircase_matching(points * 0.5 + [1.0, -2.0, 1.0])
-    if perm is not None:  # None: the bound is out of reach, checked below
+    if perm is not None:  # None: more than MAX_LEFT_OVER drones left over
         assert sorted(perm) == list(range(len(points)))
         assert assignment_cost(points, perm) == pytest.approx(dense_optimum(points), abs=1e-9)
-    else:
-        assert bound_of(points) < dense_optimum(points) - 1e-9
+    assert assignment_cost(points, opposite_permutation(points)) == pytest.approx(
+        dense_optimum(points), abs=1e-9)
 
 
 def bound_of(points):
@@ -92,10 +92,41 @@ def bound_of(points):
     return float(((ordered + ordered[::-1]) ** 2).sum())
 
 
-@pytest.mark.parametrize("n", [535, 578, 623])
-def test_where_the_bound_is_out_of_reach_the_dense_solver_answers(n):
+def test_random_partial_lattices_exercise_the_shortest_path_finish():
+    # Below the bound's reach, one permutation short of the allowed pairs' matching.
+    rng = np.random.default_rng(0)
+    cells = np.array(list(itertools.product(range(7), range(6), range(2))), float)
+    finished = 0
+    for _ in range(40):
+        points = cells[rng.choice(len(cells), size=rng.integers(20, 80), replace=False)]
+        optimum = dense_optimum(points)
+        perm = staircase_matching(points)
+        if perm is not None and bound_of(points) < optimum - 1e-9:
+            finished += 1
+            assert sorted(perm) == list(range(len(points)))
+            assert assignment_cost(points, perm) == pytest.approx(optimum, abs=1e-9)
+    assert finished >= 10
+
+
+SPAWN_SIZES_BELOW_THE_BOUND = [535, *range(553, 560), *range(571, 584), *range(593, 604),
+                               *range(615, 624)]
+
+
+@pytest.mark.parametrize("n", SPAWN_SIZES_BELOW_THE_BOUND)
+def test_where_the_bound_is_out_of_reach_the_shortest_paths_finish_exactly(n):
     points = spawn_grid(n)   # a part-filled second layer
-    assert bound_of(points) < dense_optimum(points) - 1e-9
+    optimum = dense_optimum(points)
+    assert bound_of(points) < optimum - 1e-9
+    perm = staircase_matching(points)
+    assert perm is not None, "the lattice path should finish the matching"
+    assert sorted(perm) == list(range(n))
+    assert assignment_cost(points, perm) == pytest.approx(optimum, abs=1e-6)
+    np.testing.assert_array_equal(opposite_permutation(points), perm)
+
+
+def test_with_too_many_left_over_the_dense_solver_answers(monkeypatch):
+    points = spawn_grid(578)   # six drones left over by the allowed pairs
+    monkeypatch.setattr(staircase, "MAX_LEFT_OVER", 2)
     assert staircase_matching(points) is None
     assert assignment_cost(points, opposite_permutation(points)) == pytest.approx(
         dense_optimum(points), abs=1e-6)

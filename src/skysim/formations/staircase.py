@@ -1,4 +1,4 @@
-"""The opposite matching on a lattice, exact in milliseconds: a per-axis bound.
+"""The opposite matching on a lattice, exact in milliseconds: a per-axis bound and prices.
 
 With c the centroid and q = p - c, sending drone i to drone j's place costs
 
@@ -13,11 +13,21 @@ the transport between value groups is unique, so any perfect matching there has 
 anti-sorted pairing on each axis). On a lattice (the spawn grid, grids, stacked layers)
 such a matching is found greedily, each drone in lexicographic order taking its free
 partner latest in that order (the one-axis anti-sort, generalised), then by augmenting
-paths: about 2 ms at N = 1000 where a dense assignment takes 30 ms. The answer is checked
-against the bound before it is returned.
+paths: about 2 ms at N = 1000 where a dense assignment takes 30 ms.
 
 Where no such matching exists (on the spawn grid, 41 of the sizes up to 1000: 535-623, a
-part-filled second layer) or off a lattice, None is returned and a dense solver takes over.
+part-filled second layer) a few drones are left over, and the matching is finished as a
+Hungarian method would. Up to terms in i or j alone, C_ij is 2 q_i . q_j, and each axis
+gives prices u(a) + v(b) <= a b for all values, with equality on its staircase
+(`_axis_prices`). Their sums U_i + V_j are feasible dual prices for the whole problem,
+tight exactly on the allowed pairs, so the matching so far is optimal for what it covers.
+Each left-over drone then takes the shortest augmenting path in the reduced costs
+q_i . q_j - U_i - V_j >= 0 (a Dijkstra that walks the zero-cost steps through the
+allowed pairs in Python and relaxes each distance level in one numpy block), and the
+prices are raised along it so the new matching stays tight: exact, 3-7 ms at those sizes
+where the dense assignment takes 10-28 ms. The answer is checked against the dual bound
+before it is returned; off a lattice, or with more than MAX_LEFT_OVER drones left over,
+None is returned and a dense solver takes over.
 """
 
 from __future__ import annotations
@@ -30,11 +40,14 @@ import numpy as np
 MAX_RANGE_VALUES = 27
 """Partner values per drone (product over axes) above which the lattice path is not tried."""
 
+MAX_LEFT_OVER = 16
+"""Drones left over by the allowed pairs above which the dense solver is left to finish."""
+
 
 def staircase_matching(points: np.ndarray) -> np.ndarray | None:
-    """(N,) int, the optimal opposite permutation of ``points`` (N, 3) m, or None when no
-    perfect matching lies inside the pairs every axis allows (the bound is out of reach, or
-    the points are not lattice-like: see MAX_RANGE_VALUES)."""
+    """(N,) int, the optimal opposite permutation of ``points`` (N, 3) m, or None when the
+    points are not lattice-like (see MAX_RANGE_VALUES) or the allowed pairs leave more than
+    MAX_LEFT_OVER drones unmatched."""
     n = len(points)
     centred = points - points.mean(axis=0)
     axes = [_axis_staircase(centred[:, k]) for k in range(3)]
@@ -42,11 +55,17 @@ def staircase_matching(points: np.ndarray) -> np.ndarray | None:
     if pairs is None:
         return None
     col_of, row_of, partners = _greedy_matching(points, *pairs)
-    if not all(_augment(i, partners, col_of, row_of) for i in range(n) if col_of[i] < 0):
+    left = [i for i in range(n) if col_of[i] < 0 and not _augment(i, partners, col_of, row_of)]
+    if len(left) > MAX_LEFT_OVER:
         return None
     perm = np.asarray(col_of, dtype=np.int64)
-    cost = float(((centred + centred[perm]) ** 2).sum())
     bound = sum(axis.bound for axis in axes)
+    if left:
+        prices = [_axis_prices(centred[:, k]) for k in range(3)]
+        rows, cols = (sum(p[side] for p in prices) for side in (0, 1))
+        _finish(centred, perm, np.asarray(row_of, dtype=np.int64), rows, cols, partners, left)
+        bound = 2.0 * float((centred ** 2).sum() + rows.sum() + cols.sum())
+    cost = float(((centred + centred[perm]) ** 2).sum())
     return perm if cost <= bound + 1e-9 * (1.0 + bound) else None
 
 
@@ -146,3 +165,124 @@ def _augment(start: int, partners: list[list[int]], col_of: list[int],
                 seen.add(row_of[col])
                 queue.append(row_of[col])
     return False
+
+
+def _axis_prices(values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Row and column prices (N,) m^2 of each drone on one axis, ``values`` (N,) m centred:
+    u(a) + v(b) <= a b for every two values, with equality exactly on the staircase.
+
+    Walking the staircase from (lowest value, its partner) on, each step to the next value
+    a' along partner b moves u by (a' - a) b, and v is then set tight. Where both values
+    step at once (a corner) u moves by (a' - a) times the mean of the two partners, so
+    both pairs beside the corner are strictly positive. a b is Monge on anti-sorted values,
+    so prices tight on a staircase are feasible everywhere.
+    """
+    distinct, group, count = np.unique(values, return_inverse=True, return_counts=True)
+    ranked = np.repeat(np.arange(len(distinct)), count)
+    steps = np.column_stack([ranked, ranked[::-1]])        # (value, partner) by rank
+    steps = steps[np.r_[True, (np.diff(steps, axis=0) != 0).any(axis=1)]].tolist()
+    a = distinct.tolist()
+    u, v = [0.0] * len(a), [0.0] * len(a)
+    g, h = steps[0]
+    v[h] = a[g] * a[h]
+    for g2, h2 in steps[1:]:
+        if g2 != g:
+            u[g2] = u[g] + (a[g2] - a[g]) * (a[h] if h2 == h else 0.5 * (a[h] + a[h2]))
+        if h2 != h:
+            v[h2] = a[g2] * a[h2] - u[g2]
+        g, h = g2, h2
+    return np.asarray(u)[group], np.asarray(v)[group]
+
+
+def _finish(q: np.ndarray, col_of: np.ndarray, row_of: np.ndarray, rows: np.ndarray,
+            cols: np.ndarray, partners: list[list[int]], left: list[int]) -> None:
+    """Match each ``left`` drone by a shortest augmenting path in the reduced costs
+    q_i . q_j - rows_i - cols_j (all >= 0, 0 on the matching), then raise the prices by
+    delta - distance on everything the search settled, so the path and the matching are
+    tight again (the Hungarian step). Updates col_of, row_of, rows and cols in place."""
+    tol = 1e-9 * (1.0 + float((q ** 2).sum(axis=1).max()))
+    for start in left:
+        end, delta, dist, settled, pred = _shortest_path(
+            start, q, rows, cols, row_of, partners, tol)
+        reached = np.flatnonzero(settled)
+        gain = delta - dist[reached]
+        matched = row_of[reached] >= 0
+        rows[start] += delta
+        rows[row_of[reached[matched]]] += gain[matched]
+        cols[reached] -= gain
+        while True:
+            i = pred[end]
+            row_of[end], end, col_of[i] = i, col_of[i], end
+            if i == start:
+                break
+
+
+def _shortest_path(start: int, q: np.ndarray, rows: np.ndarray, cols: np.ndarray,
+                   row_of: np.ndarray, partners: list[list[int]], tol: float
+                   ) -> tuple[int, float, np.ndarray, np.ndarray, np.ndarray]:
+    """Dijkstra from drone ``start`` to the nearest free place, by distance levels.
+
+    At each level the zero-cost steps (mostly allowed pairs) are walked in Python; then
+    every drone settled at the level is relaxed against all places in one block, which
+    also catches zero-cost edges outside the allowed pairs. Returns the free place, its
+    distance delta, the distances (N,), the settled places (N,) bool and their
+    predecessors (N,)."""
+    n = len(q)
+    dist, pred = np.full(n, np.inf), np.full(n, -1)
+    done = bytearray(n)                    # settled places, shared with the bool view
+    settled = np.frombuffer(done, dtype=bool)
+    walk = _ZeroSteps(q, rows, cols, row_of, partners, tol, done)
+    level, queue = 0.0, [start]
+    while True:
+        end = walk(queue)                  # appends each drone it reaches to queue
+        dist[walk.places], pred[walk.places] = level, walk.drones
+        if end >= 0:
+            return end, level, dist, settled, pred
+        drones = np.asarray(queue)
+        block = q[drones] @ q.T
+        block += (level - rows[drones])[:, None]
+        reach = block.min(axis=0) - cols
+        better = np.flatnonzero((reach < dist - tol) & ~settled)
+        dist[better] = reach[better]
+        pred[better] = drones[block[:, better].argmin(axis=0)]
+        level = float(dist[~settled].min())
+        new = np.flatnonzero(~settled & (dist <= level + tol))
+        settled[new] = True
+        free = new[row_of[new] < 0]
+        if len(free):
+            return int(free[0]), level, dist, settled, pred
+        queue = row_of[new].tolist()
+
+
+class _ZeroSteps:
+    """Breadth-first walk of the zero reduced-cost steps inside the allowed pairs."""
+
+    def __init__(self, q: np.ndarray, rows: np.ndarray, cols: np.ndarray,
+                 row_of: np.ndarray, partners: list[list[int]], tol: float,
+                 done: bytearray) -> None:
+        self.points, self.rows, self.cols = q.tolist(), rows.tolist(), cols.tolist()
+        self.row_of, self.partners, self.tol, self.done = row_of.tolist(), partners, tol, done
+        self.places: list[int] = []
+        self.drones: list[int] = []
+
+    def __call__(self, queue: list[int]) -> int:
+        """Settle every place reached from ``queue`` at no cost (recorded in places and
+        drones), appending their drones to queue; the free place reached, or -1."""
+        points, cols, row_of, done = self.points, self.cols, self.row_of, self.done
+        self.places, self.drones = [], []
+        for i in queue:                    # the queue grows while it is walked
+            x, y, z = points[i]
+            price = self.rows[i] + self.tol
+            for j in self.partners[i]:
+                if done[j]:
+                    continue
+                a, b, c = points[j]
+                if x * a + y * b + z * c - cols[j] > price:
+                    continue
+                done[j] = 1
+                self.places.append(j)
+                self.drones.append(i)
+                if row_of[j] < 0:
+                    return j
+                queue.append(row_of[j])
+        return -1
