@@ -65,12 +65,14 @@ class CommandOutcome:
         return self.outcome in ("converged", "stalled", "time_limit", "superseded")
 
 
-def load_components(config: Config) -> tuple[Planner, SafetyFilter, Backend]:
-    """Build the planner, filter and backend named in ``config`` from their registries."""
+def load_components(config: Config, planner: Planner | None = None,
+                    backend: Backend | None = None) -> tuple[Planner, SafetyFilter, Backend]:
+    """The planner, filter and backend named in ``config``, built from their registries;
+    a ``planner`` or ``backend`` given is used as it is (nothing built in its place)."""
     load_plugins()
-    return (PLANNERS.create(config.planner.name, config),
+    return (planner or PLANNERS.create(config.planner.name, config),
             FILTERS.create(config.filter, config),
-            BACKENDS.create(config.backend, config))
+            backend or BACKENDS.create(config.backend, config))
 
 
 class Session:
@@ -78,15 +80,15 @@ class Session:
 
     def __init__(self, config: Config, n: int, positions: np.ndarray | None = None, *,
                  recorder: Recorder | None = None, realtime: bool = False,
-                 planner: Planner | None = None,
+                 planner: Planner | None = None, backend: Backend | None = None,
                  progress: Callable[[str], None] | None = None,
                  heartbeat: Callable[[str], None] | None = None) -> None:
         self.config = config.validate()
         self.n = check_drone_count(n)
-        default_planner, self.safety, self.backend = load_components(config)
-        self.planner = planner or default_planner
+        self.planner, self.safety, self.backend = load_components(config, planner, backend)
         start = (start_positions(self.n, config.sim, config.geofence, config.seed)
                  if positions is None else _start_positions(positions, self.n))
+        self._events: list[Event] = []
         if hasattr(self.backend, "on_event"):  # e.g. the ROS 2 odometry watchdog
             self.backend.on_event = self.emit
         self.state: SwarmState = self.backend.reset(start)
@@ -97,7 +99,6 @@ class Session:
         self.heartbeat = heartbeat or (lambda message: None)
         self.ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min)
         self.outcomes: list[CommandOutcome] = []
-        self._events: list[Event] = []
         self._traffic: str | None = None
         self._next_deadline = time.perf_counter()
         self.interrupted: Callable[[], bool] = lambda: False

@@ -58,14 +58,10 @@ class Bridge:
                  progress: Callable[[str], None] | None = None) -> None:
         # Bounded: the latest ~2e6 drone-ticks (~100 MB; ~17 min at N = 100).
         self.memory = RollingRecorder(max_drone_ticks=2_000_000, dtype=np.float32)
-        self.session = Session(config, n, recorder=self.memory, progress=progress)
-        # The session was built on the configured backend; move it onto the ROS 2 one
-        # (the same three attributes its constructor sets) before the first tick.
         self.backend = Ros2Backend(config, link_factory=link_factory, names=names,
                                    odom_timeout_s=odom_timeout_s)
-        self.session.backend = self.backend
-        self.session.state = self.backend.reset(self.session.state.positions)
-        self.session.goals = self.session.state.positions.copy()
+        self.session = Session(config, n, recorder=self.memory, progress=progress,
+                               backend=self.backend)  # reset: waits for every odometry
         extra = [LinkRecorder(self.backend.link)]
         if attach is not None:
             extra.append(attach(self.session))
@@ -77,7 +73,6 @@ class Bridge:
         self._filters = {True: safe, False: FILTERS.create("none", config)}
         self.backend.hooks.append(self._poll)
         self.session.interrupted = lambda: bool(self.queue)  # a newer command flies at once
-        self.backend.on_event = self.session.emit  # odometry watchdog -> events, recording
 
     def _poll(self, backend: Ros2Backend) -> None:
         """After every step: queue new commands, apply a new ``use_apf``."""
