@@ -138,12 +138,15 @@ def _skysim(*args: str, env: dict, **kwargs) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kwargs)
 
 
-def test_triangle_flown_over_dds_by_two_processes(dds_env, tmp_path):
-    standin = _skysim("ros2", "standin", "--drones", "3", "--duration", "90", env=dds_env)
-    out = tmp_path / "bridge"
+def fly_triangle_over_dds(env: dict, out: Path, *standin_args: str) -> dict:
+    """A 3-drone stand-in (``standin_args`` added) and a bridge flying TRIANGLE once, as
+    two processes; the bridge's metrics, after checking both exited cleanly and that the
+    flight converged with no collision within the speed limit. Recording in ``out``."""
+    standin = _skysim("ros2", "standin", "--drones", "3", "--duration", "90", *standin_args,
+                      env=env)
     try:
         bridge = _skysim("ros2", "bridge", "--drones", "3", "--command", TRIANGLE, "--once",
-                         "--out", str(out), "--json", env=dds_env)
+                         "--out", str(out), "--json", env=env)
         try:
             stdout, stderr = bridge.communicate(timeout=90)
         finally:
@@ -159,6 +162,12 @@ def test_triangle_flown_over_dds_by_two_processes(dds_env, tmp_path):
     metrics = json.loads(stdout)
     assert metrics["converged"] and metrics["collisions"] == 0
     assert metrics["v_peak_mps"] <= 0.5 + 1e-6
+    return metrics
+
+
+def test_triangle_flown_over_dds_by_two_processes(dds_env, tmp_path):
+    out = tmp_path / "bridge"
+    fly_triangle_over_dds(dds_env, out)
     from skysim.telemetry.mcap_reader import read_run
 
     run = read_run(out / "recording.mcap")

@@ -3,7 +3,6 @@ stand-in flown over DDS."""
 
 from __future__ import annotations
 
-import json
 import math
 import threading
 import time
@@ -11,7 +10,14 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
-from test_ros2_bridge import TRIANGLE, FakeLink, _skysim, _triangle_ok, dds_env  # noqa: F401
+from test_ros2_bridge import (  # noqa: F401
+    TRIANGLE,
+    FakeLink,
+    _skysim,
+    _triangle_ok,
+    dds_env,
+    fly_triangle_over_dds,
+)
 
 from skysim.config import Config
 from skysim.errors import InvalidInput
@@ -118,25 +124,8 @@ def test_dds_twist_on_the_wire_is_the_body_frame_command(dds_env, monkeypatch): 
 
 def test_yawed_standin_flies_the_triangle_over_dds(dds_env, tmp_path):  # noqa: F811
     """Headings 90, 0 and -135 degrees, body-frame cmd_vel on both sides (the defaults)."""
-    standin = _skysim("ros2", "standin", "--drones", "3", "--duration", "90",
-                      "--yaw", "90,0,-135", env=dds_env)
     out = tmp_path / "bridge"
-    try:
-        bridge = _skysim("ros2", "bridge", "--drones", "3", "--command", TRIANGLE, "--once",
-                         "--out", str(out), "--json", env=dds_env)
-        try:
-            stdout, stderr = bridge.communicate(timeout=90)
-        finally:
-            if bridge.poll() is None:
-                bridge.kill()
-                bridge.communicate()
-        assert bridge.returncode == 0, stderr
-    finally:
-        standin.terminate()
-        standin.communicate(timeout=20)
-    metrics = json.loads(stdout)
-    assert metrics["converged"] and metrics["collisions"] == 0
-    assert metrics["v_peak_mps"] <= 0.5 + 1e-6
+    fly_triangle_over_dds(dds_env, out, "--yaw", "90,0,-135")
     from skysim.telemetry.mcap_reader import read_odometry, read_run
 
     run = read_run(out / "recording.mcap")
