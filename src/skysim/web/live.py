@@ -185,7 +185,7 @@ class LiveSession:
         """Fly ``plan`` (its first step, if several) to ``goals`` (N, 3) m, prepared."""
         record.take_plan(plan)
         several = len(plan.steps) > 1
-        first = first_step(plan) if several else plan
+        first = first_step(plan)
         self._end_flight("superseded", "superseded by a newer command")
         s = self.session
         self._fly(record, first, goals)
@@ -200,7 +200,7 @@ class LiveSession:
     def _prepare(self, plan: Plan) -> np.ndarray:
         """In the planning thread: the goals (N, 3) m of ``plan``'s first step (of the plan
         itself if it has one step) through the guard and the assignment."""
-        return self.session.prepare_goals(first_step(plan) if len(plan.steps) > 1 else plan)
+        return self.session.prepare_goals(first_step(plan))
 
     def _prepared(self, plan: Plan) -> PendingPlan:
         """``plan``, in hand already, prepared off the loop (guard and assignment)."""

@@ -90,9 +90,12 @@ class StepRun:
 
 
 def first_step(plan: Plan) -> Plan:
-    """The first of ``plan.steps`` as a plan of its own: goals (N, 3) m, in drone order when
-    the step says so (``PlanStep.ordered``, True where a planner has no such field), else
-    slots to assign."""
+    """What flies first: ``plan`` itself unless it has several steps, else the first of
+    ``plan.steps`` as a plan of its own: goals (N, 3) m, in drone order when the step says
+    so (``PlanStep.ordered``, True where a planner has no such field), else slots to
+    assign."""
+    if len(plan.steps) <= 1:
+        return plan
     step = plan.steps[0]
     return Plan(command=step.command, planner=plan.planner, goals=step.goals,
                 ordered=bool(getattr(step, "ordered", True)),
