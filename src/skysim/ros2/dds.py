@@ -84,14 +84,16 @@ class DdsNode:
         self._topics.clear()
 
 
-def write_encoded(writer: Any, data: bytes) -> None:
-    """Write one message already encoded as CDR (``data``: encapsulation header included,
-    as `skysim.ros2.cdr` makes it). The binding's own ``write`` serialises field by field
-    in Python, ~45 us a Twist: 45 ms a tick for 1000 drones, most of a 50 ms period."""
+def write_encoded(writers: Sequence[Any], messages: Sequence[bytes]) -> None:
+    """Write ``messages[i]`` on ``writers[i]``, each already encoded as CDR (encapsulation
+    header included, as `skysim.ros2.cdr` makes it). The binding's own ``write``
+    serialises field by field in Python, ~45 us a Twist: 45 ms a tick for 1000 drones,
+    most of a 50 ms period."""
     from cyclonedds._clayer import ddspy_write
 
-    if ddspy_write(writer._ref, data.ljust((len(data) + 3) & ~3, b"\0")) < 0:
-        raise BackendUnavailable(f"DDS write failed on {writer.topic.name}")
+    for writer, data in zip(writers, messages, strict=True):
+        if ddspy_write(writer._ref, data.ljust((len(data) + 3) & ~3, b"\0")) < 0:
+            raise BackendUnavailable(f"DDS write failed on {writer.topic.name}")
 
 
 def _take(reader: Any, kind: Any) -> list[Any]:
@@ -146,8 +148,7 @@ class DdsSwarmLink:
         """velocities: (N, 3) m/s, in the frame the drones read (see `Ros2Backend`); one
         Twist per drone, encoded for all drones in one numpy pass (`TwistBatch`)."""
         messages = self._twists.encode(np.asarray(velocities, dtype=np.float64))
-        for writer, data in zip(self._cmd, messages, strict=True):
-            write_encoded(writer, data)
+        write_encoded(self._cmd, messages)
 
     def publish_goals(self, t_s: float, goals: np.ndarray) -> None:
         """goals: (N, 3) m, world, as a PoseArray stamped t_s."""
@@ -203,8 +204,7 @@ class DdsDroneLink:
         messages = self._odometry.encode(t_s, np.asarray(positions, dtype=np.float64),
                                          np.asarray(velocities, dtype=np.float64),
                                          only=list(drones), orientations=orientations)
-        for i, data in zip(drones, messages, strict=True):
-            write_encoded(self._odom[i], data)
+        write_encoded([self._odom[i] for i in drones], messages)
 
     def close(self) -> None:
         self.node.close()
