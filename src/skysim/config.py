@@ -147,6 +147,38 @@ class PlannerParams:
 
 
 @dataclass(frozen=True)
+class VoiceParams:
+    """Spoken commands (``skysim plan|run --audio``, ``skysim listen``, the ground station).
+
+    base_url/model: the ``openai`` transcriber's server ("" = OpenAI, whisper-1); its key
+    comes from ``OPENAI_API_KEY`` only, never from configuration.
+    """
+
+    transcriber: str = "pocketsphinx"
+    """Registry name (``skysim.voice.TRANSCRIBERS``): pocketsphinx (offline) or openai."""
+    min_confidence: float = 0.5
+    """A transcript less sure than this (0..1) is shown with "did you mean" and not flown."""
+    max_seconds: float = 30.0
+    """Longest audio accepted, s."""
+    model: str = ""
+    base_url: str = ""
+    timeout_s: float = 30.0
+    """Per-request time limit of a transcription server, s."""
+    language: str = "en"
+
+    def validate(self) -> None:
+        if not self.transcriber:
+            raise ConfigError("voice.transcriber must name a transcriber, got ''")
+        if not (math.isfinite(self.min_confidence) and 0.0 <= self.min_confidence <= 1.0):
+            raise ConfigError(f"voice.min_confidence must lie in [0, 1], got "
+                              f"{self.min_confidence!r}")
+        if not self.max_seconds <= 600.0:
+            raise ConfigError(f"voice.max_seconds must be <= 600, got {self.max_seconds!r}")
+        for name in ("max_seconds", "timeout_s"):
+            _positive(f"voice.{name}", getattr(self, name))
+
+
+@dataclass(frozen=True)
 class Config:
     """Everything a run needs; each section has the paper's defaults."""
 
@@ -158,6 +190,7 @@ class Config:
     cbf: CbfParams = field(default_factory=CbfParams)
     quadrotor: QuadrotorParams = field(default_factory=QuadrotorParams)
     ros2: Ros2Params = field(default_factory=Ros2Params)
+    voice: VoiceParams = field(default_factory=VoiceParams)
     filter: str = "apf"
     backend: str = "kinematic"
     seed: int = 0
@@ -165,14 +198,14 @@ class Config:
     def validate(self) -> Config:
         """Check every section; return self so calls chain."""
         for section in (self.geofence, self.apf, self.sim, self.planner, self.llm, self.cbf,
-                        self.quadrotor, self.ros2):
+                        self.quadrotor, self.ros2, self.voice):
             section.validate()
         return self
 
 
 _SECTIONS = {"geofence": Geofence, "apf": ApfParams, "sim": SimParams, "planner": PlannerParams,
              "llm": LlmParams, "cbf": CbfParams, "quadrotor": QuadrotorParams,
-             "ros2": Ros2Params}
+             "ros2": Ros2Params, "voice": VoiceParams}
 
 
 def config_from_dict(data: dict[str, Any], base: Config | None = None) -> Config:
