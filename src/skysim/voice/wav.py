@@ -14,7 +14,6 @@ import warnings
 
 import numpy as np
 from scipy.io import wavfile
-from scipy.signal import resample_poly
 
 from skysim.errors import InvalidInput
 
@@ -59,6 +58,8 @@ def decode_wav(data: bytes, max_seconds: float = 30.0) -> tuple[np.ndarray, int]
 def resample(audio: np.ndarray, rate: int, target: int = SAMPLE_RATE) -> np.ndarray:
     """audio: (S,) at ``rate`` Hz -> (S',) float32 at ``target`` Hz, clipped to [-1, 1]."""
     if rate != target:
+        from scipy.signal import resample_poly  # ~0.5 s to import: only when needed
+
         g = math.gcd(rate, target)
         audio = resample_poly(audio, target // g, rate // g)
     return np.clip(audio, -1.0, 1.0).astype(np.float32)
