@@ -130,7 +130,8 @@ def test_unknown_benchmark_is_refused_in_one_line(capsys):
 
 @pytest.mark.parametrize("command", ["plan", "run"])
 def test_start_ground_reaches_the_config_and_is_documented(command, capsys):
-    from skysim.cli import build_parser, config_from_args
+    from skysim.cli import build_parser
+    from skysim.cli.options import config_from_args
 
     parser = build_parser()
     args = parser.parse_args([command, "take off", "--start", "ground"])

@@ -119,7 +119,8 @@ def test_impossible_geometry_and_wrong_counts_are_refused():
 
 
 def test_llm_config_section_from_toml_and_flags(tmp_path):
-    from skysim.cli import build_parser, config_from_args
+    from skysim.cli import build_parser
+    from skysim.cli.options import config_from_args
     from skysim.config import load_config
     from skysim.errors import ConfigError
 

@@ -195,7 +195,7 @@ def test_bridge_flies_on_through_a_gap_and_publishes_the_events():
 
 
 def test_standin_silence_windows():
-    from skysim.cli_ros import _silence
+    from skysim.cli.ros2 import _silence
     from skysim.errors import InvalidInput
     from skysim.ros2.standin import silent
 

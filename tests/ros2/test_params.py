@@ -36,7 +36,7 @@ def test_bad_values_are_one_line_errors_naming_the_field(data, message):
 
 def test_bridge_flags_override_the_section():
     from skysim.cli import build_parser
-    from skysim.cli_ros import _ros2_config
+    from skysim.cli.ros2 import _ros2_config
 
     args = build_parser().parse_args(["ros2", "bridge", "--cmd-vel-frame", "world",
                                       "--odom-stale", "1.5"])

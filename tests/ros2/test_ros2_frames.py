@@ -149,7 +149,7 @@ def test_yawed_standin_flies_the_triangle_over_dds(dds_env, tmp_path):  # noqa: 
 @pytest.mark.parametrize(("text", "message"), [("north", "must be degrees"),
                                                ("0,90", "one finite heading or 3")])
 def test_standin_yaw_option_is_checked(text, message):
-    from skysim.cli_ros import _yaw_rad
+    from skysim.cli.ros2 import _yaw_rad
 
     with pytest.raises(InvalidInput, match=message):
         _yaw_rad(text, 3)

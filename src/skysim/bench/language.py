@@ -21,7 +21,7 @@ from skysim.bench.language_cases import CATEGORIES, load_cases
 from skysim.bench.language_judge import Case, Outcome, equals_start, judge, start_positions
 from skysim.bench.output import add_json_option, emit_report, progress
 from skysim.bench.planner import make_planner
-from skysim.cli_llm import add_llm_options, llm_config_from_args
+from skysim.cli.llm_options import add_llm_options, llm_config_from_args
 from skysim.config import Config, Geofence
 from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
 from skysim.guard import check_goals

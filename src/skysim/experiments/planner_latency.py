@@ -54,8 +54,7 @@ def run_latency_experiment(cases: Sequence[str], sizes: Sequence[int], out_dir: 
 
 def handle_latency(args: argparse.Namespace, config: Config) -> int:
     """The ``experiment latency`` subcommand: --cases, --drones, --out, --repeats."""
-    from skysim.cli import print_json
-    from skysim.cli_commands import drone_count_list
+    from skysim.cli.options import drone_count_list, print_json
 
     cases = [c.strip() for c in (args.cases or ",".join(DEFAULT_CASES)).split(",") if c.strip()]
     out = Path("runs/latency" if args.out == "runs/paper" else args.out)

@@ -1,4 +1,4 @@
-"""``skysim replay`` and ``skysim ros2 ...``: recordings and the ROS 2 bridge."""
+"""``skysim ros2 bridge|standin|send|use-apf``: the ROS 2 bridge over DDS."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from skysim.cli import add_swarm_options, config_from_args, print_json
+from skysim.cli.options import DEFAULT_DRONES, add_swarm_options, config_from_args, print_json
 from skysim.errors import InvalidInput
 from skysim.ros2.params import FRAMES
 
@@ -17,45 +17,8 @@ if TYPE_CHECKING:
     from skysim.ros2.bridge import Bridge
 
 
-def add_replay(commands: argparse._SubParsersAction) -> None:
-    parser = commands.add_parser(
-        "replay", help="metrics and figures again from a recording.mcap",
-        description="Read a run's recording.mcap (also one cut short by a crash) and write "
-                    "metrics.json, trajectory.csv, events.json and the figures to --out. "
-                    "--verify re-flies the recorded commands on the kinematic backend from "
-                    "the recorded config, seed and start positions and checks the trajectory "
-                    "matches (exit 1 if not).")
-    parser.add_argument("file", metavar="FILE.mcap", help="the recording")
-    parser.add_argument("--out", metavar="DIR", help="report directory (default: none written)")
-    parser.add_argument("--verify", action="store_true", help="re-fly and compare")
-    parser.add_argument("--no-plots", action="store_true", help="skip the PNG figures")
-    parser.add_argument("--json", action="store_true", help="print the metrics as JSON")
-    parser.set_defaults(handler=handle_replay)
-
-
-def handle_replay(args: argparse.Namespace) -> int:
-    from skysim.replay import replay, verify
-
-    result = replay(args.file, args.out, plots=not args.no_plots)
-    run, metrics = result.run, result.metrics
-    say = (lambda line: print(line, file=sys.stderr)) if args.json else print
-    state = "complete" if run.complete else "cut short (read up to its last complete chunk)"
-    say(f"{args.file}: {run.recording.n} drones, {run.recording.ticks} ticks, "
-        f"{metrics['duration_s']:.1f} s, {state} · converged {metrics['converged']}")
-    if result.files:
-        say(f"wrote {args.out}/{{{', '.join(p.name for p in result.files)}}}")
-    code = 0
-    if args.verify:
-        check = verify(run)
-        say(f"verify {'ok' if check.ok else 'FAILED'}: {check.message}")
-        metrics = {**metrics, "verify": check.__dict__}
-        code = 0 if check.ok else 1
-    if args.json:
-        print_json(metrics)
-    return code
-
-
-def add_ros2(commands: argparse._SubParsersAction) -> None:
+def add(commands: argparse._SubParsersAction) -> None:
+    """Register the ``ros2`` subcommand and its four commands."""
     parser = commands.add_parser(
         "ros2", help="the ROS 2 bridge over DDS (no ROS install needed)",
         description="SkySim on the paper's ROS 2 topics, spoken over Cyclone DDS: bridge "
@@ -65,6 +28,19 @@ def add_ros2(commands: argparse._SubParsersAction) -> None:
                     "docs/ros2.md and docs/config.md.")
     sub = parser.add_subparsers(title="ros2 commands", metavar="WHAT",
                                 parser_class=type(parser))
+    _add_bridge(sub)
+    _add_standin(sub)
+    send = sub.add_parser("send", help="publish one command on /skysim/user_command")
+    send.add_argument("text", metavar="TEXT")
+    _ros_options(send)
+    send.set_defaults(handler=handle_send)
+    apf = sub.add_parser("use-apf", help="switch the bridge's filter (the paper's use_apf)")
+    apf.add_argument("value", choices=["on", "off"])
+    _ros_options(apf)
+    apf.set_defaults(handler=handle_use_apf)
+
+
+def _add_bridge(sub: argparse._SubParsersAction) -> None:
     bridge = sub.add_parser("bridge", help="fly commands from /skysim/user_command")
     add_swarm_options(bridge)
     _ros_options(bridge)
@@ -83,6 +59,9 @@ def add_ros2(commands: argparse._SubParsersAction) -> None:
     bridge.add_argument("--out", metavar="DIR", help="write the run report and recording here")
     bridge.add_argument("--json", action="store_true", help="print metrics.json at the end")
     bridge.set_defaults(handler=handle_bridge)
+
+
+def _add_standin(sub: argparse._SubParsersAction) -> None:
     standin = sub.add_parser("standin", help="a Gazebo stand-in: odometry out, cmd_vel in")
     standin.add_argument("--drones", "-n", type=int, default=3, metavar="N")
     standin.add_argument("--positions", metavar="JSON|FILE", help="start positions")
@@ -100,14 +79,6 @@ def add_ros2(commands: argparse._SubParsersAction) -> None:
                          help="publish no odometry for drone index DRONE (0-based, or 'all') "
                               "from T0 to T1 s after start, as a lost link (repeatable)")
     standin.set_defaults(handler=handle_standin)
-    send = sub.add_parser("send", help="publish one command on /skysim/user_command")
-    send.add_argument("text", metavar="TEXT")
-    _ros_options(send)
-    send.set_defaults(handler=handle_send)
-    apf = sub.add_parser("use-apf", help="switch the bridge's filter (the paper's use_apf)")
-    apf.add_argument("value", choices=["on", "off"])
-    _ros_options(apf)
-    apf.set_defaults(handler=handle_use_apf)
 
 
 def _ros_options(parser: argparse.ArgumentParser) -> None:
@@ -127,7 +98,6 @@ def _names(args: argparse.Namespace, n: int) -> list[str]:
 def handle_bridge(args: argparse.Namespace) -> int:
     import contextlib
 
-    from skysim.cli_commands import DEFAULT_DRONES
     from skysim.ros2.bridge import Bridge
     from skysim.ros2.dds import DdsSwarmLink
     from skysim.ros2.standin import interrupt_on_sigterm

@@ -1,4 +1,5 @@
-"""The LLM planner flags shared by ``plan``, ``run`` and the experiments.
+"""The LLM planner flags shared by ``plan``, ``run``, ``serve``, the ROS 2 bridge and the
+experiments.
 
 ``--llm-model``, ``--llm-base-url``, ``--llm-timeout SECONDS``, ``--llm-mode
 coordinates|program``, ``--llm-retries K``: each overrides the same field of ``[llm]``.

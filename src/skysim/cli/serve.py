@@ -8,15 +8,14 @@ import sys
 import threading
 import webbrowser
 
+from skysim.cli.options import add_swarm_options, config_from_args
 from skysim.errors import BackendUnavailable, InvalidInput
 
 LOCAL_HOSTS = ("127.0.0.1", "localhost")
 
 
-def add_serve(commands: argparse._SubParsersAction) -> None:
+def add(commands: argparse._SubParsersAction) -> None:
     """Register the ``serve`` subcommand."""
-    from skysim.cli import add_swarm_options
-
     parser = commands.add_parser(
         "serve", help="the browser ground station (live 3D swarm, commands, drawing, plots)",
         description="Start a local web app around one live swarm flying at 20 Hz in real "
@@ -31,10 +30,10 @@ def add_serve(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--time-scale", type=float, default=1.0, metavar="X",
                         help="simulated seconds per wall second (default 1: real time)")
     parser.add_argument("--open", action="store_true", help="open the page in a browser")
-    parser.set_defaults(handler=handle_serve)
+    parser.set_defaults(handler=handle)
 
 
-def handle_serve(args: argparse.Namespace) -> int:
+def handle(args: argparse.Namespace) -> int:
     """Build the live session and the app, then serve until interrupted."""
     try:
         import uvicorn
@@ -43,7 +42,6 @@ def handle_serve(args: argparse.Namespace) -> int:
     except ImportError as error:
         raise BackendUnavailable(f"skysim serve needs {error.name}, which is not installed: "
                                  "pip install 'skysim[web]'") from None
-    from skysim.cli import config_from_args
     from skysim.inputs import parse_positions
     from skysim.web.controls import apply_settings
     from skysim.web.live import LiveSession

@@ -1,56 +1,21 @@
-"""The ``skysim`` command line: plan, run, experiment, bench.
-
-Exit codes: 0 success; 1 other SkySim error; 2 bad usage or input; 3 command not
-understood; 4 plan rejected (unsafe); 5 flown but not converged (``run`` only);
-130 interrupted. Errors are one line on stderr, never a traceback.
-"""
+"""What the verbs of ``skysim`` share: the one-line-error parser, the swarm options, the
+config built from them, drone counts, and JSON output. Imports no verb module."""
 
 from __future__ import annotations
 
 import argparse
 import json
-import sys
-from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from skysim.cli_llm import add_llm_options, llm_config_from_args
+import numpy as np
+
+from skysim.cli.llm_options import add_llm_options, llm_config_from_args
 from skysim.config import MAX_DRONES, PLANNER_FALLBACKS, START_MODES, Config, load_config
-from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
+from skysim.errors import InvalidInput
 
-EXAMPLES = """examples:
-  skysim plan "Form a circle of radius 3m at height 2m centered at zero." --drones 10 --json
-  skysim run "Form a 5x6 grid at a height of 2 meters." --drones 30 --out runs/grid
-  skysim run --scenario scenarios/swap.toml --drones 10 --out runs/swap
-  skysim experiment paper --out runs/paper
-  skysim bench control --drones 30,300,1000 --json bench.json
-  skysim ros2 bridge --drones 3 --cmd-vel-frame body --out runs/dds
-
-config: --config FILE.toml, sections [planner] [llm] [apf] [geofence] [sim] [cbf]
-  [quadrotor] [ros2] (cmd_vel_frame, odom_twist_frame, odom_stale_s); see docs/config.md
-"""
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``skysim`` console script."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
-    if not hasattr(args, "handler"):
-        parser.print_help()
-        return 2
-    try:
-        return int(args.handler(args) or 0)
-    except CommandNotUnderstood as error:
-        return _fail(error, 3)
-    except PlanRejected as error:
-        return _fail(error, 4)
-    except InvalidInput as error:
-        return _fail(error, 2)
-    except SkySimError as error:
-        return _fail(error, 1)
-    except KeyboardInterrupt:
-        print("skysim: interrupted", file=sys.stderr)
-        return 130
+DEFAULT_DRONES = 10
+"""Swarm size when neither --drones, --positions nor a scenario gives one."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -58,23 +23,6 @@ class OneLineParser(argparse.ArgumentParser):
 
     def error(self, message: str) -> None:  # type: ignore[override]
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand."""
-    parser = OneLineParser(
-        prog="skysim", description="Command drone swarms in plain language, safely.",
-        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--version", action="version", version=_version())
-    commands = parser.add_subparsers(title="commands", metavar="COMMAND",
-                                     parser_class=OneLineParser)
-    from skysim.cli_commands import add_bench, add_experiment, add_plan, add_run
-    from skysim.cli_ros import add_replay, add_ros2
-    from skysim.cli_web import add_serve
-
-    for add in (add_plan, add_run, add_experiment, add_bench, add_serve, add_replay, add_ros2):
-        add(commands)
-    return parser
 
 
 def add_swarm_options(parser: argparse.ArgumentParser, out_required: bool = False) -> None:
@@ -128,6 +76,22 @@ def config_from_args(args: argparse.Namespace) -> Config:
     return llm_config_from_args(config, args).validate()
 
 
+def swarm_from_args(args: argparse.Namespace, scenario_drones: int | None = None
+                    ) -> tuple[np.ndarray | None, int]:
+    """``--positions`` (None when not given) and the swarm size: --drones, else the
+    scenario's, else as many as --positions, else `DEFAULT_DRONES`."""
+    from skysim.inputs import parse_positions
+    from skysim.spawn import check_drone_count
+
+    positions = parse_positions(args.positions) if args.positions else None
+    n = args.drones or scenario_drones or (len(positions) if positions is not None
+                                           else DEFAULT_DRONES)
+    n = check_drone_count(n)
+    if positions is not None and len(positions) != n:
+        raise InvalidInput(f"--positions holds {len(positions)} drones but --drones is {n}")
+    return positions, n
+
+
 def _drone_count(text: str) -> int:
     try:
         value = int(text)
@@ -140,16 +104,16 @@ def _drone_count(text: str) -> int:
     return value
 
 
-def _fail(error: Exception, code: int) -> int:
-    message = " ".join(str(error).split()) or type(error).__name__
-    print(f"skysim: error: {message}", file=sys.stderr)
-    return code
+def drone_count_list(text: str, flag: str) -> list[int]:
+    """``--drones 3,10,30`` for the experiment commands: the benchmarks' parser
+    (`skysim.bench.output.drone_counts`), its error raised as `InvalidInput` naming
+    ``flag``."""
+    from skysim.bench.output import drone_counts
 
-
-def _version() -> str:
-    from skysim import __version__
-
-    return f"skysim {__version__}"
+    try:
+        return drone_counts(text)
+    except argparse.ArgumentTypeError as error:
+        raise InvalidInput(f"{flag}: {error}") from None
 
 
 def print_json(data: object, path: str | None = None) -> None:
@@ -162,14 +126,8 @@ def print_json(data: object, path: str | None = None) -> None:
 
 
 def _json_default(value: object) -> object:
-    import numpy as np
-
     if isinstance(value, np.generic):
         return value.item()
     if isinstance(value, np.ndarray):
         return value.tolist()
     raise TypeError(f"not JSON-serialisable: {type(value).__name__}")
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
