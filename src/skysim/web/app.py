@@ -3,8 +3,9 @@
 Routes live under /api (OpenAPI at /api/openapi.json); / serves the page from static/,
 which uses nothing but this API. Errors are ``{"error": "..."}`` with a 4xx status; request
 bodies over `MAX_BODY_BYTES` are refused (413); hosts and WebSocket origins other than the
-bound one are refused (DNS-rebinding and cross-site protection). No API key or other secret
-from the server's environment is ever part of a reply.
+bound one are refused (DNS-rebinding and cross-site protection); ``POST /api/voice`` takes a
+WAV recording up to `skysim.web.voice.MAX_VOICE_BYTES`. No API key or other secret from the
+server's environment is ever part of a reply.
 """
 
 from __future__ import annotations
@@ -35,11 +36,14 @@ from skysim.web.models import (
     StateOut,
 )
 from skysim.web.stream import handle_message
+from skysim.web.voice import MAX_VOICE_BYTES, VoiceInput, add_voice_routes
 
 MAX_BODY_BYTES = 64 * 1024
 """Largest request body accepted."""
 STREAM_HZ = 20.0
 """Frames per second sent to each WebSocket client."""
+BODY_LIMITS = {"/api/voice": MAX_VOICE_BYTES}
+"""Paths that take larger bodies than `MAX_BODY_BYTES`, bytes."""
 STATIC = files("skysim.web") / "static"
 _ERRORS: dict[int | str, dict[str, Any]] = {400: {"model": ErrorOut}, 422: {"model": ErrorOut}}
 
@@ -47,6 +51,7 @@ _ERRORS: dict[int | str, dict[str, Any]] = {400: {"model": ErrorOut}, 422: {"mod
 def create_app(live: LiveSession, allowed_hosts: tuple[str, ...] = ("127.0.0.1", "localhost"),
                start_loop: bool = True) -> FastAPI:
     """The app around ``live``; its loop thread runs while the app is up (``start_loop``)."""
+    voice = VoiceInput()
 
     @asynccontextmanager
     async def lifespan(_: FastAPI) -> AsyncIterator[None]:
@@ -56,6 +61,7 @@ def create_app(live: LiveSession, allowed_hosts: tuple[str, ...] = ("127.0.0.1",
             yield
         finally:
             live.close()
+            voice.close()
 
     app = FastAPI(title="SkySim ground station", version="1", lifespan=lifespan,
                   docs_url=None, redoc_url=None, openapi_url="/api/openapi.json",
@@ -64,6 +70,7 @@ def create_app(live: LiveSession, allowed_hosts: tuple[str, ...] = ("127.0.0.1",
     app.add_middleware(_Guard, hosts=allowed_hosts)
     _add_error_handlers(app)
     _add_routes(app, live)
+    add_voice_routes(app, live, voice)
     app.add_api_websocket_route("/api/stream", _stream_endpoint(live, allowed_hosts))
     app.mount("/static", _Static(directory=str(STATIC)), name="static")
     return app
@@ -78,7 +85,7 @@ def _add_command_routes(app: FastAPI, live: LiveSession) -> None:
     @app.post("/api/command", status_code=202, response_model=CommandInfo, responses=_ERRORS)
     def command(body: CommandIn) -> dict[str, Any]:
         """Send a plain-language command; it is planned off the loop (watch its status)."""
-        return live.command(body.text).to_dict()
+        return live.command(body.text, body.source).to_dict()
 
     @app.post("/api/pattern", status_code=202, response_model=CommandInfo, responses=_ERRORS)
     def pattern(body: PatternIn) -> dict[str, Any]:
@@ -246,15 +253,21 @@ class _Guard:
             return await _reply(send, 421, "unknown host; open the station via 127.0.0.1")
         if scope["type"] == "websocket":
             return await self.app(scope, receive, send)
-        body, more = b"", True
+        limit = BODY_LIMITS.get(scope.get("path", ""), MAX_BODY_BYTES)
+        declared = dict(scope.get("headers", [])).get(b"content-length", b"0")
+        if declared.isdigit() and int(declared) > limit:
+            return await _reply(send, 413, f"request body over {limit} bytes")
+        chunks, size, more = [], 0, True
         while more:
             message = await receive()
             if message["type"] == "http.disconnect":
                 return None
-            body += message.get("body", b"")
+            chunks.append(message.get("body", b""))
+            size += len(chunks[-1])
             more = message.get("more_body", False)
-            if len(body) > MAX_BODY_BYTES:
-                return await _reply(send, 413, f"request body over {MAX_BODY_BYTES} bytes")
+            if size > limit:
+                return await _reply(send, 413, f"request body over {limit} bytes")
+        body = b"".join(chunks)
         replayed = False
 
         async def replay() -> dict:

@@ -22,6 +22,7 @@ from skysim.safety.base import FILTERS
 from skysim.web.limits import MAX_WEB_DRONES, web_drone_count
 from skysim.web.live import LiveSession
 from skysim.web.pattern import added_positions
+from skysim.web.voice import MAX_VOICE_BYTES
 
 MAX_TIME_SCALE = 20.0
 """Fastest simulated time against the wall clock."""
@@ -66,6 +67,9 @@ def settings(live: LiveSession) -> dict[str, Any]:
                        "goal_tolerance_m": config.sim.goal_tolerance_m},
             "geofence": {"lower": list(config.geofence.lower),
                          "upper": list(config.geofence.upper)},
+            "voice": {"transcriber": config.voice.transcriber,
+                      "min_confidence": config.voice.min_confidence,
+                      "max_seconds": config.voice.max_seconds, "max_bytes": MAX_VOICE_BYTES},
         }
 
 

@@ -29,7 +29,8 @@ FINAL = ("converged", "stalled", "rejected", "failed", "superseded", "stopped", 
 class CommandRecord:
     """One command and what became of it (mutable; owned by the live session's lock).
 
-    source: "text" (command box or API), "canvas" (a drawn pattern) or "control" (stop all).
+    source: "text" (command box or API), "voice" (a transcript sent), "canvas" (a drawn
+    pattern) or "control" (stop all).
     submitted_s / applied_s: simulated time the command arrived / its goals took effect, s.
     """
 

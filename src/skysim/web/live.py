@@ -108,11 +108,12 @@ class LiveSession:
             self.health.ticked()
 
     # -- commands ---------------------------------------------------------------------------
-    def command(self, text: str) -> CommandRecord:
-        """Plan ``text`` off the loop; the record reports what becomes of it."""
+    def command(self, text: str, source: str = "text") -> CommandRecord:
+        """Plan ``text`` (typed, or ``source`` "voice": a transcript the person sent) off
+        the loop; the record reports what becomes of it."""
         text = command_text(text)
         with self.lock:
-            record = self._add(text, "text")
+            record = self._add(text, source)
             self.session.emit("command", text, command=text)
             self._supersede_pending("a newer command was sent")
             s = self.session

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -18,6 +18,8 @@ class CommandIn(BaseModel):
     model_config = ConfigDict(extra="forbid")
     text: str = Field(min_length=1, max_length=MAX_COMMAND_CHARS,
                       examples=["Form a circle of radius 3m at height 2m centered at zero."])
+    source: Literal["text", "voice"] = Field(
+        "text", description="typed, or a transcript of POST /api/voice the person sent")
 
 
 class PatternIn(BaseModel):
@@ -64,7 +66,7 @@ class CommandInfo(BaseModel):
 
     id: int
     text: str
-    source: str = Field(description="text, canvas or control")
+    source: str = Field(description="text, voice, canvas or control")
     status: str = Field(description="planning, awaiting_confirmation, flying, converged, "
                                     "stalled, rejected, failed, cancelled, superseded, "
                                     "stopped, interrupted or held")
@@ -80,6 +82,22 @@ class CommandInfo(BaseModel):
     read_back: str = Field("", description="the plan read back in words ('read back: ...')")
     steps: list[StepInfo] = Field([], description="each step, for a command of several")
     step: int | None = Field(None, description="index of the current step in steps")
+
+
+class VoiceOut(BaseModel):
+    """What POST /api/voice heard; nothing is flown until it is sent as a command."""
+
+    transcript: str = Field(description="lower-case words ('' when nothing was recognised)")
+    confidence: float = Field(description="how sure the transcriber is, 0..1")
+    duration_s: float = Field(description="length of the recording, s")
+    transcriber: str = Field(description="pocketsphinx, openai, ...")
+    understood: bool = Field(description="confidence >= min_confidence and not empty: the "
+                                         "page may fly it (on Send, or on release)")
+    min_confidence: float = Field(description="the threshold, voice.min_confidence")
+    latency_s: float = Field(description="time the transcription took, s")
+    did_you_mean: str | None = Field(None, description="when not understood: the nearest "
+                                                       "command the planner understands")
+    reason: str | None = Field(None, description="when not understood: why, in words")
 
 
 class ErrorOut(BaseModel):
