@@ -36,11 +36,27 @@ def test_bench_safety_runs_small_and_writes_json_and_markdown(tmp_path, capsys):
 
 def test_scenarios_have_spaced_goals_where_the_arrival_target_applies():
     assert scenarios_for(30) == ["swap-opposite", "converge", "random-permutation", "star",
-                                 "christmas-tree", "formation-change"]
+                                 "christmas-tree", "formation-change", "swap-off-centre"]
+    assert "swap-off-centre" in scenarios_for(768) and "swap-off-centre" not in scenarios_for(1000)
     assert "star" not in scenarios_for(100)
     assert min_spacing(box_lattice(1000)) >= 1.0 - 1e-9
-    for name in ("swap-opposite", "random-permutation", "formation-change"):
+    for name in ("swap-opposite", "random-permutation", "formation-change", "swap-off-centre"):
         assert make_case(name, 40).spaced
+    block = make_case("swap-off-centre", 768).start
+    fence = Config().geofence
+    assert block[:, 0].max() < fence.x_max and block[:, 0].min() > fence.x_min
+
+
+def test_the_off_centre_swap_of_600_drones_arrives_like_the_centred_one():
+    """Issue 13 item 7: the ring turn is about the swarm's own centre, not the fence's (before,
+    the plan was too slow about the fence's centre and 89 % arrived in 120 s reactively)."""
+    from skysim.bench.safety import run_safety_bench
+
+    report = run_safety_bench([600], ["cbf"], ["swap-off-centre"], 120.0, 0)
+    row = report["results"][0]
+    assert "ring turn of 180 deg" in row["traffic"]
+    assert row["collisions"] == 0 and row["converged_fraction"] >= 0.99
+    assert row["d_min_m"] >= Config().apf.r_min + Config().cbf.margin_m - 1e-6
 
 
 def test_targets_need_zero_collisions_and_arrival():

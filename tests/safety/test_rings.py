@@ -161,3 +161,61 @@ def test_a_dense_turn_flies_a_ring_turn_safely_and_everyone_arrives(degrees, see
     assert any("ring turn" in note for note in notes)
     assert closest >= CONFIG.apf.r_min + CONFIG.cbf.margin_m - 1e-6
     assert np.linalg.norm(state.positions - goals, axis=1).max() <= CONFIG.sim.goal_tolerance_m
+
+
+def off_centre_block(shift: tuple[float, float] = (1.0, 0.0), seed: int = 0, side: int = 5
+                     ) -> np.ndarray:
+    """2 side^2 drones: two jittered side x side layers 1 m apart, centred at ``shift`` (m),
+    so the swarm's own centre is not the 9 x 9 lattice's."""
+    axis = np.arange(side) - (side - 1) / 2
+    x, y, z = np.meshgrid(axis + shift[0], axis + shift[1], [1.0, 2.0], indexing="ij")
+    points = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+    return points + np.random.default_rng(seed).uniform(-0.05, 0.05, points.shape)
+
+
+def test_an_off_centre_swarm_turns_about_its_own_centre_on_the_rings_that_fit():
+    start = off_centre_block((1.0, 0.0))
+    lattice, begin = cells(start)
+    swap = lattice.cells_of(start[opposite_permutation(start)])[0]
+    turn = find_turn(lattice, begin, swap)
+    assert turn is not None and turn.quarters == 2
+    assert tuple(turn.centre) == (5, 4) and turn.radius == 3  # x = 1 m; 3 columns to x = 4
+    slots = turn_slots(lattice, begin, swap, turn)
+    assert ring_of(lattice.grid[slots, :2], turn.centre).max() <= turn.radius
+    assert np.unique(slots).size == slots.size == start.shape[0]
+
+
+def test_no_turn_when_the_swarm_reaches_past_the_rings_about_its_centre():
+    start = off_centre_block((2.0, 0.0))  # columns up to x = 4: ring 2 about x = 2 fits,
+    start = np.vstack([start, [[-2.0, 0.0, 3.0]]])  # but one drone 4 columns out does not
+    lattice, begin = cells(start)
+    swap = lattice.cells_of(start[opposite_permutation(start)])[0]
+    assert find_turn(lattice, begin, swap) is None
+
+
+@pytest.mark.parametrize("shift", [(1.0, 0.0), (-1.0, 1.0)])
+def test_an_off_centre_swap_flies_a_ring_turn_about_the_swarm_and_everyone_arrives(shift):
+    config = replace(CONFIG, cbf=replace(CONFIG.cbf, route_min_drones=40))
+    start = off_centre_block(shift, seed=3)
+    goals = start[opposite_permutation(start)]
+    plan, why = fit_routes(start, goals, config.cbf, FENCE)
+    assert isinstance(plan, RoutePlan) and "ring turn of 180 deg" in why
+    state, closest, notes = fly_home(CbfFilter(config), start, goals, config)
+    assert any("ring turn" in note for note in notes)
+    assert closest >= config.apf.r_min + config.cbf.margin_m - 1e-6
+    assert np.linalg.norm(state.positions - goals, axis=1).max() <= config.sim.goal_tolerance_m
+
+
+def test_a_swarm_an_even_number_of_columns_wide_turns_about_the_corner_at_its_centre():
+    config = replace(CONFIG, cbf=replace(CONFIG.cbf, route_min_drones=40))
+    start = off_centre_block((0.5, -0.5), seed=4, side=6)  # columns at whole metres
+    goals = start[opposite_permutation(start)]
+    lattice, begin = cells(start)
+    turn = find_turn(lattice, begin, lattice.cells_of(goals)[0])
+    assert turn is not None and turn.quarters == 2
+    assert np.allclose(lattice.origin[:2] + turn.centre, (0.5, -0.5), atol=0.05)
+    assert turn.radius == 3.5
+    state, closest, notes = fly_home(CbfFilter(config), start, goals, config)
+    assert any("ring turn of 180 deg" in note for note in notes)
+    assert closest >= config.apf.r_min + config.cbf.margin_m - 1e-6
+    assert np.linalg.norm(state.positions - goals, axis=1).max() <= config.sim.goal_tolerance_m

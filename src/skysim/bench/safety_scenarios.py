@@ -14,6 +14,10 @@ up past 21 x 21, seeded +-5 cm jitter so no filter rides on perfect symmetry).
   assigned by the Hungarian method (run only at N = 30).
 - formation-change: the 1-3 layer spawn lattice into a compact 5-layer box lattice, 1 m
   spacing (for N = 1000: 15 x 15 x 5 minus the corners), assigned.
+- swap-off-centre: the swap of swap-opposite, but the swarm is a compact block (three 1 m
+  layers from 1 m up, 15 x 15 x 3 at N = 675, jittered) centred at OFF_CENTRE_M = (2, 0)
+  instead of on the fence's centre: dense-swarm tricks tied to the fence's own lattice
+  (ring turns about its centre column) do not apply to it. Run up to N = 768 (LARGEST).
 """
 
 from __future__ import annotations
@@ -32,13 +36,19 @@ from skysim.spawn import spawn_grid
 from skysim.types import SwarmState
 
 SCENARIOS = ("swap-opposite", "converge", "random-permutation", "star", "christmas-tree",
-             "formation-change")
+             "formation-change", "swap-off-centre")
 PAPER_ONLY = {"star": 30, "christmas-tree": 30}
 """Scenarios run only at the paper's swarm size."""
-_TEXT = {"swap-opposite": "All drones swap positions with the drone directly opposite to you.",
+LARGEST = {"swap-off-centre": 3 * 16 * 16}
+"""Scenarios run only up to a size: three off-centre layers fit 16 x 16 well inside the fence."""
+_SWAP = "All drones swap positions with the drone directly opposite to you."
+_TEXT = {"swap-opposite": _SWAP, "swap-off-centre": _SWAP,
          "converge": "All drones converge on one point.",
          "star": "Form a star.", "christmas-tree": "Form a christmas tree."}
 JITTER_M = 0.05
+OFF_CENTRE_M = (2.0, 0.0)
+"""Where swap-off-centre's block is centred in X and Y, m."""
+OFF_CENTRE_LAYERS = 3
 
 
 @dataclass(frozen=True)
@@ -69,10 +79,20 @@ def box_lattice(n: int, spacing: float = 1.0, layers: int = 5, z0: float = 0.7) 
     return points[np.argsort(radial, kind="stable")[:n]]
 
 
+def off_centre_block(n: int, seed: int = 0) -> np.ndarray:
+    """n points of a compact three-layer 1 m box lattice from 1 m up, centred at
+    OFF_CENTRE_M, with the spawn grid's seeded jitter, (n, 3) m."""
+    block = box_lattice(n, layers=OFF_CENTRE_LAYERS, z0=1.0)
+    block[:, :2] += np.asarray(OFF_CENTRE_M)
+    rng = np.random.default_rng(seed)
+    return block + rng.uniform(-JITTER_M, JITTER_M, (n, 3))
+
+
 def make_case(scenario: str, n: int, seed: int = 0, config: Config | None = None) -> Case:
     """Start and goals for ``scenario`` with ``n`` drones."""
     config = config or Config()
-    start = start_positions(n, seed)
+    start = off_centre_block(n, seed) if scenario == "swap-off-centre" \
+        else start_positions(n, seed)
     if scenario == "random-permutation":
         goals = start[np.random.default_rng(seed + 1).permutation(n)]
     elif scenario == "formation-change":
@@ -89,4 +109,4 @@ def make_case(scenario: str, n: int, seed: int = 0, config: Config | None = None
 
 def scenarios_for(n: int, names: tuple[str, ...] = SCENARIOS) -> list[str]:
     """The scenarios that run at size n."""
-    return [s for s in names if PAPER_ONLY.get(s, n) == n]
+    return [s for s in names if PAPER_ONLY.get(s, n) == n and n <= LARGEST.get(s, n)]

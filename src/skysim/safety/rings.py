@@ -37,7 +37,12 @@ outer rings). On the N = 1000 swap, weighting all on one side: all home after 11
 PIBT's distance is the lattice distance, which on a box lattice without obstacles is the
 L1 distance of cell coordinates (`ManhattanRow`, computed when asked: no tables to build).
 
-A turn is used (`find_turn`) when the lattice is square with a centre column and the best
+A turn is about the lattice's centre or the column or corner nearest the swarm's own centre
+(`turn_centres`): a swarm away from the middle of the fence turns about itself, on the
+rings that fit in the lattice round that point (`ring_radius`). About a corner between four
+columns (a swarm an even number of columns wide) the rings are k = 1/2, 3/2, ...: again 8k
+columns, 2k steps a quarter turn. It is used (`find_turn`)
+when every start and goal column lies on those rings, they hold enough slots, and the best
 quarter turn leaves the drones at most RESIDUAL_SHARE of their straight displacement (mean
 X-Y lattice distance) to gather and settle. Measured (kinematic backend, N = 1000 spawn,
 antipodal swap, `skysim bench safety --drones 1000 --filter cbf --scenario swap-opposite`):
@@ -64,13 +69,16 @@ TURN_STEP_COST = 0.02
 
 @dataclass(frozen=True)
 class RingTurn:
-    """quarters: 1, 2 or 3 counter-clockwise quarter turns; centre: (2,) int the centre
-    column (a, b); residual: mean X-Y lattice distance left to gather and settle, over the
-    straight one (the mean start-to-goal X-Y lattice distance), dimensionless."""
+    """quarters: 1, 2 or 3 counter-clockwise quarter turns; centre: (2,) the centre, a
+    column (a, b) or the corner between four (a + 1/2, b + 1/2); residual: mean X-Y
+    lattice distance left to gather and settle, over the straight one (the mean
+    start-to-goal X-Y lattice distance), dimensionless; radius: the outermost ring that
+    turns (slots lie on rings up to it)."""
 
     quarters: int
     centre: np.ndarray
     residual: float
+    radius: float
 
     @property
     def degrees(self) -> int:
@@ -101,21 +109,28 @@ def manhattan_rows(lattice: Lattice, goal_cells: np.ndarray) -> list[ManhattanRo
 
 def turned(columns: np.ndarray, centre: np.ndarray, quarters: int) -> np.ndarray:
     """(N, 2) int columns (a, b) turned counter-clockwise by quarters x 90 deg about
-    centre (2,) int (negative quarters turn clockwise)."""
+    centre (2,) (a column, or a corner between four: both halves; negative quarters turn
+    clockwise)."""
     x, y = (columns - centre).T
     for _ in range(quarters % 4):
         x, y = -y, x
-    return np.column_stack([x, y]) + centre
+    return _columns(np.column_stack([x, y]) + centre)
+
+
+def _columns(points: np.ndarray) -> np.ndarray:
+    """(N, 2) int: whole-numbered column coordinates as integers."""
+    return np.rint(points).astype(np.int64)
 
 
 def ring_of(columns: np.ndarray, centre: np.ndarray) -> np.ndarray:
-    """(N,) int Chebyshev ring of each column (N, 2) about centre (2,)."""
+    """(N,) Chebyshev ring of each column (N, 2) about centre (2,): whole about a column,
+    halves (1/2, 3/2, ...) about a corner."""
     return np.abs(columns - centre).max(axis=1)
 
 
 def along_ring(columns: np.ndarray, centre: np.ndarray, clockwise: bool) -> np.ndarray:
-    """(N, 2) int: each column one step along its ring (counter-clockwise unless
-    clockwise; the centre column stays)."""
+    """(N, 2) int: each column one step along its ring about centre (2,) (counter-clockwise
+    unless clockwise; a centre column stays)."""
     x, y = (columns - centre).T
     if clockwise:  # mirroring y -> -y reverses the sense: step there and mirror back
         y = -y
@@ -127,30 +142,60 @@ def along_ring(columns: np.ndarray, centre: np.ndarray, clockwise: bool) -> np.n
     x, y = x + dx, y + dy
     if clockwise:
         y = -y
-    return np.column_stack([x, y]) + centre
+    return _columns(np.column_stack([x, y]) + centre)
 
 
 def find_turn(lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray) -> RingTurn | None:
-    """The quarter turn that best explains start -> goal cells (N,) int, or None: the
-    lattice is not square with a centre column, it has too few slots, or the best turn
-    leaves more than RESIDUAL_SHARE of the straight moves."""
-    nx, ny, _ = lattice.index.shape
-    if nx != ny or nx % 2 == 0 or start.size > _slots(lattice).size:
-        return None
-    centre = np.array([nx // 2, ny // 2])
+    """The quarter turn that best explains start -> goal cells (N,) int, or None: no
+    candidate centre (`turn_centres`) has every start and goal column inside its largest
+    ring and enough slots there, or the best turn leaves more than RESIDUAL_SHARE of the
+    straight moves."""
     begin, end = lattice.grid[start][:, :2], lattice.grid[goal_cells][:, :2]
     straight = np.abs(end - begin).sum(axis=1).mean()
     if straight == 0:
         return None
-    left = [np.abs(turned(end, centre, -q) - begin).sum(axis=1).mean() for q in (1, 2, 3)]
-    best = int(np.argmin(left))
-    residual = float(left[best] / straight)
-    return RingTurn(best + 1, centre, residual) if residual <= RESIDUAL_SHARE else None
+    best: RingTurn | None = None
+    for centre in turn_centres(lattice, begin, end):
+        radius = ring_radius(lattice, centre)
+        inside = max(ring_of(begin, centre).max(), ring_of(end, centre).max()) <= radius
+        if not inside or start.size > _slots(lattice, centre, radius).size:
+            continue
+        left = [np.abs(turned(end, centre, -q) - begin).sum(axis=1).mean() for q in (1, 2, 3)]
+        q = int(np.argmin(left))
+        residual = float(left[q] / straight)
+        if best is None or residual < best.residual:
+            best = RingTurn(q + 1, centre, residual, radius)
+    return best if best is not None and best.residual <= RESIDUAL_SHARE else None
 
 
-def _slots(lattice: Lattice) -> np.ndarray:
-    """(S,) int the slot cells, (a + b + c) even."""
-    return np.flatnonzero(lattice.grid.sum(axis=1) % 2 == 0)
+def turn_centres(lattice: Lattice, begin: np.ndarray, end: np.ndarray) -> list[np.ndarray]:
+    """Candidate centres (2,) of a turn of columns begin -> end (N, 2) int: the lattice's
+    own centre, and the column and the corner nearest the swarm's centre (a turn that maps
+    the swarm onto itself fixes its centroid), so a swarm away from the middle of the
+    fence turns about itself. A centre is a column or a corner between four (both
+    coordinates whole or both halves): only then do quarter turns map columns to columns."""
+    nx, ny, _ = lattice.index.shape
+    mean = np.concatenate([begin, end]).mean(axis=0)
+    candidates = [np.array([nx - 1, ny - 1]) / 2.0, np.rint(mean), np.floor(mean) + 0.5]
+    centres: list[np.ndarray] = []
+    for centre in candidates:
+        whole = centre == np.rint(centre)
+        if whole[0] == whole[1] and not any((centre == c).all() for c in centres):
+            centres.append(centre)
+    return centres
+
+
+def ring_radius(lattice: Lattice, centre: np.ndarray) -> float:
+    """The largest ring k about centre (2,) whose 8k columns all lie in the lattice
+    (negative when the centre itself is off it)."""
+    nx, ny, _ = lattice.index.shape
+    return float(min(centre[0], nx - 1 - centre[0], centre[1], ny - 1 - centre[1]))
+
+
+def _slots(lattice: Lattice, centre: np.ndarray, radius: float) -> np.ndarray:
+    """(S,) int the slot cells, (a + b + c) even, on rings up to radius about centre."""
+    slot = lattice.grid.sum(axis=1) % 2 == 0
+    return np.flatnonzero(slot & (ring_of(lattice.grid[:, :2], centre) <= radius))
 
 
 def turn_slots(lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray, turn: RingTurn
@@ -163,7 +208,7 @@ def slot_costs(lattice: Lattice, start: np.ndarray, goal_cells: np.ndarray, turn
                ) -> tuple[np.ndarray, np.ndarray]:
     """(slots (S,) int, cost (N, S) m^2) of the assignment in the module text (~25 ms
     at N = 1000)."""
-    slots = _slots(lattice)
+    slots = _slots(lattice, turn.centre, turn.radius)
     goal_grid = lattice.grid[goal_cells]
     before = turned(goal_grid[:, :2], turn.centre, -turn.quarters)  # R^-1 g, columns
     unturned = lattice.centres[lattice.index[before[:, 0], before[:, 1], goal_grid[:, 2]]]
@@ -207,7 +252,8 @@ class RingPlanner:
                                  manhattan_rows(lattice, self.slots), seed)
         ring = ring_of(lattice.grid[self.slots, :2], turn.centre)
         self._clockwise = turn.degrees < 0
-        self._turn_steps = ring * (abs(turn.degrees) // 45)  # 2k columns per quarter
+        quarter_steps = 2 * ring  # 2k columns along ring k per quarter turn
+        self._turn_steps = np.rint(quarter_steps * (abs(turn.degrees) // 90)).astype(np.int64)
         self._turn_length = int(self._turn_steps.max(initial=0))
         self._turned = 0
         self.phase_steps = {"gather": 0, "turn": 0, "settle": 0}
