@@ -19,3 +19,11 @@ export function stream(onFrame, onStatus) {
   socket.onmessage = (event) => onFrame(JSON.parse(event.data));
   socket.onclose = () => { onStatus(false); setTimeout(() => stream(onFrame, onStatus), 1000); };
 }
+
+// POST raw bytes (a recording) and return the JSON reply; an error reply throws its message.
+export async function upload(path, body, type) {
+  const response = await fetch(path, { method: "POST", headers: { "Content-Type": type }, body });
+  const data = await response.json().catch(() => ({ error: response.statusText }));
+  if (!response.ok) throw new Error(data.error || `HTTP ${response.status}`);
+  return data;
+}

@@ -35,6 +35,7 @@ function entry(c) {
   const latency = c.latency_s == null ? "" : ` · ${seconds(c.latency_s)}`;
   const meta = el("div", "meta", `${latency} · t = ${c.submitted_s.toFixed(1)} s`);
   meta.prepend(el("span", c.planner ? "planner" : "", c.planner || c.source));
+  if (c.source === "voice") meta.append(el("span", "spoken", " · spoken"));
   const parts = [el("div", "text", c.text), meta];
   if (c.read_back) parts.push(el("div", "readback", c.read_back));
   if (c.steps && c.steps.length) parts.push(el("div", "step", stepLine(c)), stepList(c));

@@ -6,6 +6,7 @@ import { View3D } from "./view3d.js";
 import { TimePlot, drawLatency } from "./plots.js";
 import { DrawPad } from "./draw.js";
 import { renderCurrent, renderHistory } from "./commands.js";
+import { PushToTalk } from "./voice.js";
 
 const $ = (id) => document.getElementById(id);
 const view = new View3D($("view3d"));
@@ -14,6 +15,8 @@ const pad = new DrawPad($("draw"), (points) => {
   panelsDirty = true;
 });
 const hooks = (window.skysim = { frames: 0, fps: 0, frame: null, settings: null });
+const talk = new PushToTalk({ button: $("mic"), input: $("command-input"), fly: $("fly-on-release"),
+  status: $("voice-status") }, (text, source) => sendCommand(text, source), hooks);
 let log = [], sent = [], recall = 0, plots = null, panelsDirty = true, current = null;
 
 function showError(error) { $("error").textContent = error ? String(error.message || error) : ""; }
@@ -28,6 +31,7 @@ function fillSelect(select, names, value) {
 
 function applySettings(s) {
   hooks.settings = s;
+  if (s.voice) talk.limits = s.voice;
   fillSelect($("planner"), s.planners, s.planner);
   fillSelect($("filter"), s.filters, s.filter);
   fillSelect($("backend"), s.backends, s.backend);
@@ -120,13 +124,17 @@ async function changeSettings(change) {
   if (s) applySettings(s); else applySettings(await call("GET", "/api/settings"));
 }
 
+// Fly ``text``: typed, or ("voice") a transcript the person sent or let fly on release.
+async function sendCommand(text, source = "text") {
+  sent.push(text); recall = sent.length;
+  if (await act("POST", "/api/command", { text, source })) $("command-input").value = "";
+}
+
 function bind() {
   $("command-form").addEventListener("submit", async (e) => {
     e.preventDefault();
     const text = $("command-input").value.trim();
-    if (!text) return;
-    sent.push(text); recall = sent.length;
-    if (await act("POST", "/api/command", { text })) $("command-input").value = "";
+    if (text) await sendCommand(text, text === hooks.voice.spoken ? "voice" : "text");
   });
   $("command-input").addEventListener("keydown", (e) => {
     if (e.key !== "ArrowUp" && e.key !== "ArrowDown") return;
