@@ -12,9 +12,10 @@ given; interfaces and peers come from ``CYCLONEDDS_URI`` as usual.
 
 from __future__ import annotations
 
+import functools
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -22,6 +23,7 @@ import numpy as np
 from skysim.errors import BackendUnavailable
 from skysim.frames import identity
 from skysim.ros2.cdr import OdometryBatch, TwistBatch, stamp
+from skysim.ros2.cdr_read import MalformedSample, decode_odometry, decode_twist_linear
 from skysim.ros2.names import (
     COMMAND_TOPIC,
     EVENTS_TOPIC,
@@ -96,6 +98,28 @@ def write_encoded(writers: Sequence[Any], messages: Sequence[bytes]) -> None:
             raise BackendUnavailable(f"DDS write failed on {writer.topic.name}")
 
 
+@functools.cache
+def _raw_take() -> tuple[Callable[..., Any], int]:
+    """The binding's raw take and the mask of every sample state (looked up once: an
+    import statement per reader costs ~1 ms a tick at N = 1000)."""
+    from cyclonedds._clayer import ddspy_take
+    from cyclonedds.core import InstanceState, SampleState, ViewState
+
+    return ddspy_take, SampleState.Any | ViewState.Any | InstanceState.Any
+
+
+def take_latest_encoded(reader: Any) -> bytes | None:
+    """The newest valid sample ``reader`` has, still CDR-encoded (encapsulation header
+    included), taking all it has; None when it has none. Skips the binding's Python
+    deserialisation (see `skysim.ros2.cdr_read`)."""
+    take, every = _raw_take()
+    taken = take(reader._ref, every, 64)
+    if isinstance(taken, int):
+        raise BackendUnavailable(f"DDS take failed on {reader.topic.name} (code {taken})")
+    valid = [data for data, info in taken if info.valid_data]
+    return valid[-1] if valid else None
+
+
 def _take(reader: Any, kind: Any) -> list[Any]:
     """New samples of type ``kind`` (invalid samples, e.g. disposals, are skipped)."""
     return [s for s in reader.take(N=64) if isinstance(s, kind)]
@@ -131,16 +155,17 @@ class DdsSwarmLink:
         self.received_s = np.full(n, -np.inf)
 
     def poll_odometry(self) -> None:
-        """Take every new odometry sample; keep the latest per drone, stamped on arrival."""
+        """Take every new odometry sample; keep the latest per drone, stamped on arrival.
+        A malformed sample is skipped, as if it had not come."""
         for i, reader in enumerate(self._odom):
-            samples = _take(reader, self.node.types.Odometry_)
-            if not samples:
+            data = take_latest_encoded(reader)
+            if data is None:
                 continue
-            pose, v = samples[-1].pose.pose, samples[-1].twist.twist.linear
-            p, q = pose.position, pose.orientation
-            self.positions[i] = (p.x, p.y, p.z)
-            self.orientations[i] = (q.x, q.y, q.z, q.w)
-            self.velocities[i] = (v.x, v.y, v.z)
+            try:
+                self.positions[i], self.orientations[i], self.velocities[i] = \
+                    decode_odometry(data)
+            except MalformedSample:
+                continue
             self.seen[i] = True
             self.received_s[i] = time.monotonic()
 
@@ -186,12 +211,15 @@ class DdsDroneLink:
         self._odometry = OdometryBatch(WORLD_FRAME, [body_frame(m) for m in self.names])
 
     def poll_cmd_vel(self) -> list[np.ndarray | None]:
-        """Per drone, the latest commanded linear velocity (3,) m/s, or None if none new."""
+        """Per drone, the latest commanded linear velocity (3,) m/s, or None if none new
+        (or only a malformed one)."""
         out: list[np.ndarray | None] = []
         for reader in self._cmd:
-            samples = _take(reader, self.node.types.Twist_)
-            last = samples[-1].linear if samples else None
-            out.append(None if last is None else np.array([last.x, last.y, last.z]))
+            data = take_latest_encoded(reader)
+            try:
+                out.append(None if data is None else np.array(decode_twist_linear(data)))
+            except MalformedSample:
+                out.append(None)
         return out
 
     def publish_odometry(self, t_s: float, positions: np.ndarray, velocities: np.ndarray,

@@ -1,0 +1,82 @@
+"""Reading the two messages the 20 Hz loops take by the thousand, straight from CDR bytes.
+
+The Cyclone DDS binding deserialises a sample field by field in Python: ~95 us an
+Odometry and ~40 us a Twist, so the bridge's poll of 1000 drones took ~96 ms (two 50 ms
+ticks) and the stand-in's ~40 ms. Taking the serialised sample (`skysim.ros2.dds`'s
+``take_latest_encoded``) and reading just the fields the loop uses with `struct` takes
+~5 us a message.
+
+A sample is the 4-byte encapsulation header, then the body; alignment counts from the
+body's start. Plain CDR (XCDR1: header 0x0000 big-endian, 0x0001 little-endian, what
+rmw_cyclonedds_cpp speaks) aligns a field to its own size; XCDR2's plain encoding (0x0006,
+0x0007) to at most 4 bytes. A sample that is truncated or in another encoding raises
+`MalformedSample`, which the caller skips: bytes off the wire never crash a loop.
+"""
+
+from __future__ import annotations
+
+import struct
+
+_BODY = 4
+"""Bytes of the encapsulation header; alignment counts from here."""
+_ENCODINGS = {0x0000: (">", 8), 0x0001: ("<", 8), 0x0006: (">", 4), 0x0007: ("<", 4)}
+"""Encapsulation kind -> (struct byte order, largest alignment)."""
+
+
+_ODOMETRY_NUMBERS = 7 + 36 + 6 + 36
+"""float64s after the strings: pose, its covariance, twist, its covariance."""
+
+
+class MalformedSample(ValueError):
+    """A serialised sample that is not a well-formed message of the expected type."""
+
+
+def decode_odometry(data: bytes) -> tuple[tuple[float, ...], tuple[float, ...],
+                                          tuple[float, ...]]:
+    """nav_msgs/msg/Odometry -> (position (3,) m, orientation (x, y, z, w), twist linear
+    (3,) m/s in the child frame)."""
+    order, cap = _encoding(data)
+    try:
+        at = _past_string(data, _BODY + 8, order, cap)  # header: stamp, then frame_id
+        at = _past_string(data, at, order, cap)  # child_frame_id
+        at = _aligned(at, 8, cap)
+        pose = struct.unpack_from(order + "7d", data, at)
+        linear = struct.unpack_from(order + "3d", data, at + (7 + 36) * 8)  # past covariance
+    except struct.error as error:
+        raise MalformedSample(f"truncated Odometry ({len(data)} bytes): {error}") from None
+    if len(data) < at + _ODOMETRY_NUMBERS * 8:
+        raise MalformedSample(f"truncated Odometry ({len(data)} bytes)")
+    return pose[:3], pose[3:], linear
+
+
+def decode_twist_linear(data: bytes) -> tuple[float, float, float]:
+    """geometry_msgs/msg/Twist -> its linear part (3,) m/s."""
+    order, cap = _encoding(data)
+    at = _aligned(_BODY, 8, cap)
+    if len(data) < at + 6 * 8:
+        raise MalformedSample(f"truncated Twist ({len(data)} bytes)")
+    return struct.unpack_from(order + "3d", data, at)
+
+
+def _encoding(data: bytes) -> tuple[str, int]:
+    """(byte order, largest alignment) from the encapsulation header."""
+    kind = int.from_bytes(data[:2], "big") if len(data) >= _BODY else -1
+    if kind not in _ENCODINGS:
+        raise MalformedSample(f"unknown CDR encapsulation {data[:2].hex() or 'none'}")
+    return _ENCODINGS[kind]
+
+
+def _aligned(at: int, size: int, cap: int) -> int:
+    """Offset ``at`` moved up to a multiple of min(size, cap) from the body's start."""
+    step = min(size, cap)
+    return at + (-(at - _BODY)) % step
+
+
+def _past_string(data: bytes, at: int, order: str, cap: int) -> int:
+    """The offset just past the CDR string (u32 length with NUL, then bytes) at ``at``."""
+    at = _aligned(at, 4, cap)
+    (length,) = struct.unpack_from(order + "I", data, at)
+    end = at + 4 + length
+    if length == 0 or end > len(data):
+        raise MalformedSample(f"string of {length} bytes past the sample's {len(data)}")
+    return end
