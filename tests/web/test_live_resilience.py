@@ -8,19 +8,13 @@ import time
 
 import numpy as np
 import pytest
+from conftest import tick_stamps, wait_until
 
 from skysim.config import Config
 from skysim.planners.base import PLANNERS
 from skysim.planners.offline import OfflinePlanner
 from skysim.web import controls
 from skysim.web.live import LiveSession
-
-
-def wait_until(done, timeout_s: float = 20.0) -> None:
-    give_up = time.monotonic() + timeout_s
-    while not done():
-        assert time.monotonic() < give_up, "timed out"
-        time.sleep(0.01)
 
 
 class BrokenFilter:
@@ -34,19 +28,6 @@ class BrokenFilter:
             self.left -= 1
             raise RuntimeError("matrix not positive definite")
         return self.real.filter(state, goals, dt)
-
-
-def tick_stamps(live: LiveSession) -> list[float]:
-    """Wall times (s) of every tick of ``live`` from now on."""
-    stamps: list[float] = []
-    tick = live.session.tick
-
-    def stamped() -> None:
-        tick()
-        stamps.append(time.perf_counter())
-
-    live.session.tick = stamped
-    return stamps
 
 
 def test_a_tick_that_raises_is_logged_once_the_swarm_holds_and_the_loop_goes_on():

@@ -71,6 +71,7 @@ def create_app(live: LiveSession, allowed_hosts: tuple[str, ...] = ("127.0.0.1",
     _add_error_handlers(app)
     _add_routes(app, live)
     add_voice_routes(app, live, voice)
+    app.state.voice = voice
     app.add_api_websocket_route("/api/stream", _stream_endpoint(live, allowed_hosts))
     app.mount("/static", _Static(directory=str(STATIC)), name="static")
     return app

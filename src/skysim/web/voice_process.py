@@ -2,9 +2,10 @@
 process, started on first use, one request at a time, replaced after it dies or hangs.
 
 A child process and not a thread: the decoder of pocketsphinx holds the GIL while it
-decodes (measured: a 1.2 s silence of every other thread for 10 s of audio), which would
-silence the 20 Hz loop. A plain ``python -m`` child and not `multiprocessing`: spawn
-re-imports the server's main script, which breaks under an unguarded launcher.
+decodes, which would silence the 20 Hz loop (measured on 2 cores, 22 s of speech: the
+loop's longest gap is 2.0 s with the decoder in a thread, 58 ms with it in this process).
+A plain ``python -m`` child and not `multiprocessing`: spawn re-imports the server's main
+script, which breaks under an unguarded launcher.
 """
 
 from __future__ import annotations
