@@ -14,13 +14,13 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from skysim.cli import bench, experiment, plan, replay, ros2, run, serve
+from skysim.cli import bench, experiment, plan, replay, ros2, run, serve, show
 from skysim.cli.options import OneLineParser
 from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
 
 __all__ = ["build_parser", "main"]
 
-VERBS = (plan, run, experiment, bench, serve, replay, ros2)
+VERBS = (plan, run, show, experiment, bench, serve, replay, ros2)
 """The verb modules, in the order ``skysim --help`` lists them."""
 
 EXAMPLES = """examples:
