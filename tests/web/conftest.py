@@ -23,6 +23,8 @@ CIRCLE = "Form a circle of radius 3m at height 2m centered at zero."
 REFUSED = "make a wobbly circle"
 """A command the offline parser refuses (so `--planner auto` asks its fallback)."""
 FAKE_READ_BACK = "read back: everyone 1 m up (a fake local model)"
+SPOKEN_CIRCLE = "form a circle of radius three meters at a height of two meters"
+"""The paper's N = 10 circle as a person says it (espeak-ng speaks it in the voice tests)."""
 
 
 class FakeLocal:

@@ -11,66 +11,35 @@ from __future__ import annotations
 import json
 import os
 import shutil
-import socket
-import subprocess
-import sys
 import threading
-import time
 import urllib.request
-from pathlib import Path
 
 import pytest
+from browser_support import (
+    ROOT,
+    artifacts,
+    free_port,
+    get_json,
+    need_browser,
+    open_page,
+    serve,
+    wait_until_up,
+)
 from conftest import CIRCLE, FAKE_READ_BACK, REFUSED, gated_planner
-
-CHROMIUM = "/usr/bin/chromium"
-ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-        "--disable-background-networking", "--disable-component-update", "--disable-sync"]
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def _need_browser() -> None:
-    missing = [] if os.access(CHROMIUM, os.X_OK) else [CHROMIUM]
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        missing.append("playwright")
-    try:
-        import fastapi  # noqa: F401
-        import uvicorn  # noqa: F401
-    except ImportError:
-        missing.append("fastapi/uvicorn")
-    if missing and os.environ.get("SKYSIM_REQUIRE_BROWSER") != "1":
-        pytest.skip(f"browser test needs {', '.join(missing)}")
-    assert not missing, f"browser test needs {', '.join(missing)}"
 
 
 @pytest.fixture
 def server():
     """`skysim serve` on a free port; yields its URL; always stopped."""
-    _need_browser()
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
-    process = subprocess.Popen(
-        [sys.executable, "-m", "skysim", "serve", "--port", str(port), "--drones", "10",
-         "--time-scale", "4"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    url = f"http://127.0.0.1:{port}/"
-    try:
-        _wait_until_up(url, process)
-        yield url
-    finally:
-        process.terminate()
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
+    need_browser()
+    yield from serve()
 
 
 @pytest.fixture
 def gated_server():
     """The app in this process around a live session whose planner is `--planner auto`
     with a fake local fallback that needs confirming; yields its URL."""
-    _need_browser()
+    need_browser()
     import uvicorn
 
     from skysim.config import Config
@@ -78,46 +47,28 @@ def gated_server():
     from skysim.web.live import LiveSession
 
     live = LiveSession(Config(), 10, time_scale=4.0, planner=gated_planner())
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        port = probe.getsockname()[1]
+    port = free_port()
     server = uvicorn.Server(uvicorn.Config(create_app(live), host="127.0.0.1", port=port,
                                            log_level="warning"))
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
     url = f"http://127.0.0.1:{port}/"
     try:
-        _wait_until_up(url, None)
+        wait_until_up(url, None)
         yield url
     finally:
         server.should_exit = True
         thread.join(timeout=10)
 
 
-def _open(tmp_path: Path, url: str):
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as playwright:
-        context = playwright.chromium.launch_persistent_context(
-            str(tmp_path / "profile"), executable_path=CHROMIUM, args=ARGS, headless=True,
-            viewport={"width": 1400, "height": 1050})
-        try:
-            page = context.new_page()
-            page.set_default_timeout(30_000)
-            page.goto(url)
-            yield page
-        finally:
-            context.close()
-
-
 @pytest.fixture
 def page(tmp_path, server):
-    yield from _open(tmp_path, server)
+    yield from open_page(tmp_path, server)
 
 
 @pytest.fixture
 def gated_page(tmp_path, gated_server):
-    yield from _open(tmp_path, gated_server)
+    yield from open_page(tmp_path, gated_server)
 
 
 def test_a_user_flies_a_circle_switches_the_filter_and_draws_a_pattern(page, tmp_path):
@@ -132,7 +83,7 @@ def test_a_user_flies_a_circle_switches_the_filter_and_draws_a_pattern(page, tmp
 
     page.select_option("#filter", "none")
     page.wait_for_function("document.getElementById('hud-filter').textContent === 'none'")
-    assert _get(page.url + "api/settings")["filter"] == "none"
+    assert get_json(page.url + "api/settings")["filter"] == "none"
 
     box = page.query_selector("#draw").bounding_box()
     for fx, fy in ((0.5, 0.3), (0.3, 0.7), (0.7, 0.7)):  # a triangle on the top view
@@ -145,7 +96,7 @@ def test_a_user_flies_a_circle_switches_the_filter_and_draws_a_pattern(page, tmp
     assert page.evaluate("window.skysim.fps") > 0  # the view animates (rate: the N=300 test)
     page.check("#show-radius")
     page.wait_for_timeout(300)
-    shot = _artifacts(tmp_path) / "ground-station.png"
+    shot = artifacts(tmp_path) / "ground-station.png"
     page.screenshot(path=str(shot))
     print(f"screenshot: {shot}")
     if os.environ.get("SKYSIM_UPDATE_DOCS") == "1":
@@ -168,11 +119,11 @@ def test_the_view_stays_smooth_with_300_drones(page, tmp_path):
         rates.append(_frame_rate(page, 2000))
     fps = max(rates)
     resolution = page.evaluate("window.skysim.resolution")
-    (_artifacts(tmp_path) / "fps.json").write_text(
+    (artifacts(tmp_path) / "fps.json").write_text(
         json.dumps({"drones": 300, "fps_windows": rates, "fps": fps, "resolution": resolution}))
     print(f"frame rate at N = 300: {fps:.1f} fps (2 s windows: {[round(r, 1) for r in rates]}, "
           f"render scale {resolution})")
-    page.screenshot(path=str(_artifacts(tmp_path) / "ground-station-300.png"))
+    page.screenshot(path=str(artifacts(tmp_path) / "ground-station-300.png"))
     assert fps >= 20
 
 
@@ -192,12 +143,12 @@ def test_steps_show_in_order_and_a_local_plan_flies_only_after_a_click(gated_pag
     assert page.inner_text("#current-planner") == "local (fallback)"
     assert page.inner_text("#current-readback") == FAKE_READ_BACK
     assert "awaiting confirmation" in page.inner_text("#status")
-    page.screenshot(path=str(_artifacts(tmp_path) / "ground-station-confirm.png"))
-    before = _get(page.url + "api/state")["goals"]
+    page.screenshot(path=str(artifacts(tmp_path) / "ground-station-confirm.png"))
+    before = get_json(page.url + "api/state")["goals"]
     page.click("#confirm-fly")
     page.wait_for_selector("#history li[data-status='converged'] >> text=" + REFUSED,
                            timeout=60_000)
-    after = _get(page.url + "api/state")["goals"]
+    after = get_json(page.url + "api/state")["goals"]
     assert abs(after[0][2] - before[0][2] - 1.0) < 0.15  # the fake plan flew: 1 m up
     assert page.is_hidden("#confirm-box")
 
@@ -205,7 +156,7 @@ def test_steps_show_in_order_and_a_local_plan_flies_only_after_a_click(gated_pag
     page.press("#command-input", "Enter")
     page.click("#confirm-cancel")
     page.wait_for_selector("#history li[data-status='cancelled']")
-    assert _get(page.url + "api/state")["goals"] == after  # cancelled: nothing moves
+    assert get_json(page.url + "api/state")["goals"] == after  # cancelled: nothing moves
 
 
 def _frame_rate(page, window_ms: int) -> float:
@@ -214,27 +165,3 @@ def _frame_rate(page, window_ms: int) -> float:
     page.wait_for_timeout(window_ms)
     end = page.evaluate("[window.skysim.frames, performance.now()]")
     return (end[0] - start[0]) / ((end[1] - start[1]) / 1000)
-
-
-def _artifacts(tmp_path: Path) -> Path:
-    folder = Path(os.environ.get("SKYSIM_ARTIFACTS", tmp_path / "artifacts"))
-    folder.mkdir(parents=True, exist_ok=True)
-    return folder
-
-
-def _get(url: str) -> dict:
-    with urllib.request.urlopen(url, timeout=10) as reply:
-        return json.loads(reply.read())
-
-
-def _wait_until_up(url: str, process: subprocess.Popen | None, timeout_s: float = 30.0) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if process is not None and process.poll() is not None:
-            raise AssertionError(f"skysim serve exited: {process.stdout.read()}")
-        try:
-            _get(url + "api/settings")
-            return
-        except OSError:
-            time.sleep(0.2)
-    raise AssertionError("skysim serve did not come up")

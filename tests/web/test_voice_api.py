@@ -12,7 +12,7 @@ import wave
 
 import numpy as np
 import pytest
-from conftest import speech, tick_stamps, wait_until
+from conftest import SPOKEN_CIRCLE, speech, tick_stamps, wait_until
 from fastapi.testclient import TestClient
 
 from skysim.config import Config
@@ -20,7 +20,7 @@ from skysim.web.app import create_app
 from skysim.web.live import LiveSession
 from skysim.web.voice import MAX_VOICE_BYTES, Heard, reply
 
-SPOKEN = "form a circle of radius three meters at a height of two meters"
+SPOKEN = SPOKEN_CIRCLE
 
 
 @pytest.fixture(scope="module")

@@ -88,6 +88,9 @@ class VoiceOut(BaseModel):
     """What POST /api/voice heard; nothing is flown until it is sent as a command."""
 
     transcript: str = Field(description="lower-case words ('' when nothing was recognised)")
+    command: str = Field(description="the transcript as the planner reads it (spoken forms "
+                                     "joined: 'three d cube' -> '3d cube'); the page puts it "
+                                     "in the command box")
     confidence: float = Field(description="how sure the transcriber is, 0..1")
     duration_s: float = Field(description="length of the recording, s")
     transcriber: str = Field(description="pocketsphinx, openai, ...")

@@ -115,11 +115,15 @@ def add_voice_routes(app: FastAPI, live: LiveSession, voice: VoiceInput) -> None
 
 
 def reply(heard: Heard, min_confidence: float) -> dict[str, Any]:
-    """``POST /api/voice``'s body: understood when the transcript is sure enough (at least
-    ``min_confidence``, 0..1) and not empty; otherwise a did-you-mean when one is near."""
+    """``POST /api/voice``'s body: the transcript, and the command the planner is given for
+    it (spoken forms joined: "three d" -> "3d"); understood when the transcript is sure
+    enough (at least ``min_confidence``, 0..1) and not empty, else a did-you-mean."""
+    from skysim.voice.spoken import for_planner
+
     understood = bool(heard.text) and heard.confidence >= min_confidence
     out: dict[str, Any] = {
-        "transcript": heard.text, "confidence": round(heard.confidence, 3),
+        "transcript": heard.text, "command": for_planner(heard.text),
+        "confidence": round(heard.confidence, 3),
         "duration_s": round(heard.duration_s, 3), "transcriber": heard.transcriber,
         "understood": understood, "min_confidence": min_confidence,
         "latency_s": round(heard.latency_s, 3),

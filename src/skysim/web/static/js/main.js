@@ -127,7 +127,10 @@ async function changeSettings(change) {
 // Fly ``text``: typed, or ("voice") a transcript the person sent or let fly on release.
 async function sendCommand(text, source = "text") {
   sent.push(text); recall = sent.length;
-  if (await act("POST", "/api/command", { text, source })) $("command-input").value = "";
+  if (await act("POST", "/api/command", { text, source })) {
+    $("command-input").value = "";
+    if (source === "voice") talk.sent(text);
+  }
 }
 
 function bind() {

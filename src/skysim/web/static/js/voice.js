@@ -94,6 +94,14 @@ export class PushToTalk {
     this.#state("idle");
   }
 
+  // The spoken command was sent (Send, or fly on release): say so instead of "check it".
+  sent(text) {
+    const last = this.hooks.last;
+    if (last && text === this.hooks.spoken) {
+      this.#show(`sent what you said (confidence ${Math.round(last.confidence * 100)} %)`, "ok");
+    }
+  }
+
   #heard(reply) {
     this.hooks.last = reply;
     const sure = `confidence ${Math.round(reply.confidence * 100)} %`;
@@ -104,10 +112,9 @@ export class PushToTalk {
       this.#show(`${heard} (${sure}, ${by}): ${reply.reason}`, "unsure", reply.did_you_mean);
       return;
     }
-    this.input.value = this.hooks.spoken = reply.transcript;
+    this.input.value = this.hooks.spoken = reply.command;
     if (this.fly.checked) {
-      this.#show(`heard (${sure}, ${by}): flying it (fly on release)`, "ok");
-      this.sendCommand(reply.transcript, "voice");
+      this.sendCommand(reply.command, "voice");
     } else {
       this.#show(`heard (${sure}, ${by}): check it, then Send to fly`, "ok");
       this.input.focus();
