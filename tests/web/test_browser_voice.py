@@ -98,3 +98,27 @@ def test_a_denied_or_missing_microphone_says_so_and_nothing_flies(voice_page):
     page.wait_for_selector("#voice-status >> text=microphone unavailable")
     assert page.evaluate("window.skysim.voice.state") == "idle"
     assert get_json(page.url + "api/commands") == []
+
+
+UNSURE = {"transcript": "form a circle of radius tree", "command": "form a circle of radius tree",
+          "confidence": 0.31, "duration_s": 2.0, "transcriber": "pocketsphinx",
+          "understood": False, "min_confidence": 0.5, "latency_s": 0.2,
+          "did_you_mean": "form a circle of radius three meters",
+          "reason": "not sure enough: confidence 0.31 < 0.50; not flown"}
+
+
+def test_an_unsure_transcript_is_shown_not_flown_even_on_release(voice_page):
+    """The page's side of a reply below min_confidence (the reply itself is
+    test_voice_api's): shown with its did-you-mean, never put in the box, never flown."""
+    page = voice_page
+    page.route("**/api/voice", lambda route: route.fulfill(json=UNSURE))
+    page.check("#fly-on-release")
+    talk(page, 1.0)
+    status = page.inner_text("#voice-status")
+    assert "confidence 31 %" in status and "not flown" in status, status
+    assert page.get_attribute("#voice-status", "data-kind") == "unsure"
+    assert page.input_value("#command-input") == ""
+    page.click("#voice-suggestion")
+    assert page.input_value("#command-input") == UNSURE["did_you_mean"]
+    page.wait_for_timeout(500)
+    assert get_json(page.url + "api/commands") == []

@@ -135,3 +135,15 @@ def test_a_worker_that_dies_is_replaced_on_the_next_recording(station, said):
     if answer.status_code == 503:  # it died mid-request: the next one is served
         answer = post(client, said)
     assert answer.status_code == 200 and worker.started == 2
+
+
+def test_pressing_the_button_warms_the_transcriber_up_off_the_request(station, said):
+    client, _ = station
+    worker = client.app.state.voice.worker
+    assert worker.started == 0  # lazily: nothing until the microphone is used
+    began = time.perf_counter()
+    assert client.post("/api/voice/warm").status_code == 202
+    assert time.perf_counter() - began < 0.5  # it does not wait for the model
+    wait_until(lambda: worker.started == 1)
+    answer = post(client, said)
+    assert answer.status_code == 200 and worker.started == 1
