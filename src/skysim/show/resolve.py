@@ -6,7 +6,7 @@ and arrive together, on straight lines). The swarm is sampled every ``plan_dt_s`
 tree per sample finds the pairs closer than the clearance. For each such pair one drone (the
 one in more conflicts) picks the cheapest option, tried against every drone whose bounding
 box comes near, that keeps it clear: a later departure (k stagger steps, a step being the
-time to fly one clearance at the planned speed) and/or a vertical detour of up to 2.5
+time the drone takes to fly one clearance at its mean speed) and/or a vertical detour of up to 2.5
 clearances up or down (a mid-path bump, `skysim.show.profile.BUMP`) that stays in the fence
 and within the limits. Rounds repeat until no conflict is left; after ``max_rounds`` the
 whole transition is retried slower (tau x STRETCHES), unless every pair left is still at
@@ -133,9 +133,15 @@ class _Search:
                  limits: PathLimits) -> None:
         self.start, self.end, self.tau, self.limits = start, end, tau, limits
         n = len(start)
-        self.step_s = limits.clearance_m / limits.v_mps
+        # stagger step of each drone: the time it takes to fly one clearance at its own
+        # mean speed (all paths share tau, so short paths are slow), within [the time at
+        # the planned speed, tau / 8]
+        length = np.linalg.norm(end - start, axis=1)
+        fastest = limits.clearance_m / limits.v_mps
+        self.step_s = np.clip(limits.clearance_m * tau / np.maximum(length, 1e-9), fastest,
+                              max(fastest, tau / 8))
         self.delays, self.bumps = np.zeros(n), np.zeros(n)
-        self.times = np.arange(0.0, tau + self.step_s * DELAY_STEPS[-1] + limits.dt_s,
+        self.times = np.arange(0.0, tau + self.step_s.max() * DELAY_STEPS[-1] + limits.dt_s,
                                limits.dt_s)
         self.x = sample_paths(start, end, self.delays, self.bumps, tau, self.times)[0]
         self.lo, self.hi = self.x.min(axis=0), self.x.max(axis=0)
@@ -217,7 +223,7 @@ class _Search:
         """(O, 2) delay s, bump m for drone i, cheapest first, feasible for the limits."""
         lim = self.limits
         level = lim.clearance_m
-        opts = [(k * self.step_s, h * level, k + 1.5 * abs(h)) for k in DELAY_STEPS
+        opts = [(k * self.step_s[i], h * level, k + 1.5 * abs(h)) for k in DELAY_STEPS
                 for h in DETOUR_LEVELS]
         opts.sort(key=lambda o: o[2])
         table = np.array([o[:2] for o in opts])
