@@ -19,6 +19,7 @@ from skysim.config import Config
 from skysim.web.app import create_app
 from skysim.web.live import LiveSession
 from skysim.web.voice import MAX_VOICE_BYTES, Heard, reply
+from skysim.web.voice_process import WorkerLate, WorkerProcess
 
 SPOKEN = SPOKEN_CIRCLE
 
@@ -147,3 +148,14 @@ def test_pressing_the_button_warms_the_transcriber_up_off_the_request(station, s
     wait_until(lambda: worker.started == 1)
     answer = post(client, said)
     assert answer.status_code == 200 and worker.started == 1
+
+
+def test_a_worker_that_does_not_answer_in_time_is_stopped():
+    worker = WorkerProcess()
+    try:
+        with pytest.raises(WorkerLate, match="no answer within 0.01 s"):
+            worker.call(("build", Config(), None), timeout_s=0.01)  # starting takes longer
+        assert worker._process is None and worker.started == 1
+        assert worker.call(("build", Config(), None), timeout_s=60.0) == ("ok", None)
+    finally:
+        worker.close()

@@ -26,7 +26,7 @@ from skysim.config import Config
 from skysim.errors import InvalidInput
 from skysim.web.live import LiveSession
 from skysim.web.models import ErrorOut, VoiceOut
-from skysim.web.voice_process import WorkerGone, WorkerProcess
+from skysim.web.voice_process import WorkerGone, WorkerLate, WorkerProcess
 
 MAX_VOICE_BYTES = 2 * 1024 * 1024
 """Largest recording accepted, bytes (30 s of 16 kHz 16-bit mono is 0.96 MB)."""
@@ -77,7 +77,8 @@ class VoiceInput:
                 kind, value = self.worker.call(("transcribe", config, (audio, rate)),
                                                _wait_s(config))
             except (OSError, WorkerGone) as error:
-                raise VoiceFailure(503, f"transcription failed: {error}") from None
+                status = 504 if isinstance(error, WorkerLate) else 503
+                raise VoiceFailure(status, f"transcription failed: {error}") from None
         finally:
             self._slots.release()
         if kind != "ok":

@@ -22,7 +22,11 @@ from skysim.web.voice_worker import read_message, write_message
 
 
 class WorkerGone(Exception):
-    """The worker exited, or did not answer in time (it was stopped)."""
+    """The worker exited, or did not answer in time (`WorkerLate`; it was stopped)."""
+
+
+class WorkerLate(WorkerGone):
+    """No answer in time."""
 
 
 class WorkerProcess:
@@ -39,7 +43,7 @@ class WorkerProcess:
         request included); raises `WorkerGone` (and stops the worker) otherwise."""
         deadline = time.monotonic() + timeout_s
         if not self._lock.acquire(timeout=timeout_s):
-            raise WorkerGone(f"busy for over {timeout_s:g} s")
+            raise WorkerLate(f"busy for over {timeout_s:g} s")
         try:
             process = self._running()
             try:
@@ -81,7 +85,7 @@ class WorkerProcess:
         left = deadline - time.monotonic()
         ready, _, _ = select.select([process.stdout], [], [], max(0.0, left))
         if not ready:
-            raise WorkerGone(f"no answer within {timeout_s:g} s")
+            raise WorkerLate(f"no answer within {timeout_s:g} s")
         reply = read_message(process.stdout)
         if reply is None:
             raise WorkerGone(f"the worker exited (code {process.wait(timeout=5)})")
