@@ -68,3 +68,29 @@ def test_odometry_batch_bytes_equal_the_bindings_serialisation():
                              twist=t.TwistWithCovariance_(twist=t.Twist_(
                                  linear=t.Vector3_(*v[i]))))
         assert data == theirs.serialize(use_version_2=False)
+
+
+def test_encoded_goals_are_read_back_by_a_peer_as_a_pose_array(monkeypatch, dds_env):  # noqa: F811
+    from skysim.ros2.names import GOALS_TOPIC, WORLD_FRAME
+
+    for key, value in dds_env.items():
+        monkeypatch.setenv(key, value)
+    link = DdsSwarmLink(drone_names(2))
+    peer = DdsNode()
+    reader = peer.reader(GOALS_TOPIC, peer.types.PoseArray_)
+    goals = np.random.default_rng(8).normal(size=(1000, 3))
+    got = []
+    give_up = time.monotonic() + 10.0
+    while not got and time.monotonic() < give_up:
+        link.publish_goals(3.25, goals)
+        time.sleep(0.1)
+        got = [s for s in reader.take(N=10) if isinstance(s, peer.types.PoseArray_)]
+    assert got, "no goals seen"
+    message = got[-1]
+    assert (message.header.frame_id, message.header.stamp.sec,
+            message.header.stamp.nanosec) == (WORLD_FRAME, 3, 250_000_000)
+    np.testing.assert_array_equal(
+        [[p.position.x, p.position.y, p.position.z] for p in message.poses], goals)
+    assert {(p.orientation.x, p.orientation.w) for p in message.poses} == {(0.0, 1.0)}
+    link.close()
+    peer.close()

@@ -107,7 +107,7 @@ def handle_bridge(args: argparse.Namespace) -> int:
     n = args.drones or DEFAULT_DRONES
     names = _names(args, n)
     out = Path(args.out) if args.out else None
-    mcap = RunRecording(out / "recording.mcap") if out else None
+    mcap = RunRecording(out / "recording.mcap", background=True) if out else None
     stream = sys.stderr if args.json else sys.stdout
     with mcap or contextlib.nullcontext():
         bridge = Bridge(config, n, names=names, odom_timeout_s=args.odom_timeout,

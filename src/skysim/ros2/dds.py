@@ -22,7 +22,7 @@ import numpy as np
 
 from skysim.errors import BackendUnavailable
 from skysim.frames import identity
-from skysim.ros2.cdr import OdometryBatch, TwistBatch, stamp
+from skysim.ros2.cdr import OdometryBatch, TwistBatch, encode_pose_array
 from skysim.ros2.cdr_read import MalformedSample, decode_odometry, decode_twist_linear
 from skysim.ros2.names import (
     COMMAND_TOPIC,
@@ -176,12 +176,10 @@ class DdsSwarmLink:
         write_encoded(self._cmd, messages)
 
     def publish_goals(self, t_s: float, goals: np.ndarray) -> None:
-        """goals: (N, 3) m, world, as a PoseArray stamped t_s."""
-        t = self.node.types
-        sec, nanosec = stamp(t_s)
-        poses = [t.Pose_(position=t.Point_(*row)) for row in np.asarray(goals).tolist()]
-        self._goals.write(t.PoseArray_(header=t.Header_(t.Time_(sec, nanosec), WORLD_FRAME),
-                                       poses=poses))
+        """goals: (N, 3) m, world, as a PoseArray stamped t_s (encoded here: the binding
+        takes ~33 ms for 1000 poses, a tick's worth)."""
+        data = encode_pose_array(t_s, WORLD_FRAME, np.asarray(goals, dtype=np.float64))
+        write_encoded([self._goals], [data])
 
     def publish_event(self, text: str) -> None:
         self._events.write(self.node.types.String_(text))

@@ -282,12 +282,17 @@ class RunRecording:
     ``with RunRecording(path, steps) as rec: fly(..., attach=rec.attach)``: `attach`
     opens the recorder on the session's start state; leaving the block closes it (also on
     Ctrl-C or an error). Without the mcap library nothing is written and `files` is empty.
+    With ``background`` the ticks are written by a thread of their own
+    (`skysim.telemetry.background`), for loops on the wall clock.
     """
 
-    def __init__(self, path: str | Path, steps: Sequence[Any] = ()) -> None:
+    def __init__(self, path: str | Path, steps: Sequence[Any] = (), *,
+                 background: bool = False) -> None:
         self.path = Path(path)
         self.steps = [(s.command, s.max_time_s) for s in steps]
+        self.background = background
         self.recorder: McapRecorder | None = None
+        self._attached: Any = None
 
     @property
     def files(self) -> list[Path]:
@@ -301,14 +306,19 @@ class RunRecording:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self.recorder = McapRecorder(self.path, session.state.positions,
                                      config=session.config, steps=self.steps)
-        return self.recorder
+        self._attached = self.recorder
+        if self.background:  # wall-clock loops: chunk ends never delay a tick
+            from skysim.telemetry.background import BackgroundRecorder
+
+            self._attached = BackgroundRecorder(self.recorder, "mcap")
+        return self._attached
 
     def __enter__(self) -> RunRecording:
         return self
 
     def __exit__(self, *exc: object) -> None:
-        if self.recorder is not None:
-            self.recorder.close()
+        if self._attached is not None:
+            self._attached.close()
 
 
 class _NullRecorder:
