@@ -12,6 +12,8 @@ BENCHMARKS = {
     "sim": ("skysim.bench.sim", "real-time factor of each backend per N (quadrotor: MuJoCo)"),
     "language": ("skysim.bench.language", "commands judged geometrically per category: "
                  "fly, hold or refuse, per planner"),
+    "voice": ("skysim.bench.voice", "spoken commands per voice x speed x noise: word error "
+              "rate, command accuracy, latency"),
 }
 """``skysim bench NAME ...`` runs ``main(argv, prog)`` of the module named here."""
 

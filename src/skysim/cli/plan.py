@@ -14,7 +14,7 @@ from skysim.cli.options import (
     print_json,
     swarm_from_args,
 )
-from skysim.inputs import command_text
+from skysim.cli.voice import add_audio_options, command_or_audio, transcript_fields, voice_config
 
 if TYPE_CHECKING:
     from skysim.types import Plan
@@ -28,7 +28,9 @@ def add(commands: argparse._SubParsersAction) -> None:
                     "order, after the geofence guard and the drone-to-slot assignment. "
                     "Exit 3 if not understood, 4 if rejected as unsafe; nothing is printed "
                     "on stdout then.")
-    parser.add_argument("text", metavar="TEXT", help='e.g. "Form a circle of radius 2 m"')
+    parser.add_argument("text", metavar="TEXT", nargs="?",
+                        help='e.g. "Form a circle of radius 2 m" (or --audio FILE.wav)')
+    add_audio_options(parser)
     add_swarm_options(parser)
     add_start_option(parser)
     parser.add_argument("--timeout", type=float, metavar="S", help="planner time limit, s")
@@ -46,8 +48,8 @@ def handle(args: argparse.Namespace) -> int:
     from skysim.spawn import start_positions
     from skysim.types import SwarmState
 
-    text = command_text(args.text)
-    config = config_from_args(args)
+    config = voice_config(config_from_args(args), args)
+    text, spoken = command_or_audio(args, config)
     positions, n = swarm_from_args(args)
     if positions is None:
         positions = start_positions(n, config.sim, config.geofence, config.seed)
@@ -61,7 +63,8 @@ def handle(args: argparse.Namespace) -> int:
     if not plan.ordered:
         goals = assigned_goals(positions, goals)
     if args.json:
-        print_json({**plan.to_dict(), "goals": np.round(goals, 6).tolist()})
+        print_json({**plan.to_dict(), "goals": np.round(goals, 6).tolist(),
+                    **transcript_fields(spoken)})
     else:
         _print_plan(plan, goals, n)
     return 0

@@ -15,6 +15,7 @@ from skysim.cli.options import (
     print_json,
     swarm_from_args,
 )
+from skysim.cli.voice import add_audio_options, command_or_audio, transcript_fields, voice_config
 from skysim.errors import InvalidInput
 from skysim.inputs import command_text
 from skysim.scenario import Scenario, Step, load_scenario, slugify
@@ -33,6 +34,7 @@ def add(commands: argparse._SubParsersAction) -> None:
                     "events.json and the paper's figures to --out. Exit 5 if flown but not "
                     "converged, 3/4 if the (last) command was not understood/rejected.")
     parser.add_argument("text", metavar="TEXT", nargs="?", help="the command to fly")
+    add_audio_options(parser)
     parser.add_argument("--scenario", metavar="FILE", help="TOML file of [[step]] commands")
     add_swarm_options(parser)
     add_start_option(parser)
@@ -58,8 +60,13 @@ def handle(args: argparse.Namespace) -> int:
     """Fly the command or scenario, write the report, say how it went."""
     from skysim.run import MEMORY_DRONE_TICKS, fly_and_report
 
+    config = voice_config(config_from_args(args), args)
+    spoken = None
+    if args.audio is not None:
+        if args.scenario:
+            raise InvalidInput("give either --audio or --scenario, not both")
+        args.text, spoken = command_or_audio(args, config)
     scenario = _scenario(args)
-    config = config_from_args(args)
     positions, n = swarm_from_args(args, scenario.drones)
     out = Path(args.out or Path("runs") / slugify(scenario.name))
     memory = MEMORY_DRONE_TICKS if args.memory_drone_ticks is None else args.memory_drone_ticks
@@ -77,11 +84,12 @@ def handle(args: argparse.Namespace) -> int:
                             progress=say if len(scenario.steps) > 1 else None,
                             heartbeat=lambda line: print(line, file=sys.stderr),
                             max_drone_ticks=memory)
-    return _report(result, config, n, out, say, as_json=args.json)
+    return _report(result, config, n, out, say, as_json=args.json,
+                   extra=transcript_fields(spoken))
 
 
 def _report(result: RunResult, config: Config, n: int, out: Path,
-            say: Callable[[str], None], as_json: bool) -> int:
+            say: Callable[[str], None], as_json: bool, extra: dict | None = None) -> int:
     """The summary lines of a flown run, then its exit code."""
     from skysim.control.session import describe_outcome
 
@@ -102,7 +110,7 @@ def _report(result: RunResult, config: Config, n: int, out: Path,
         say(f"holding position: the last command was not flown · {safety}")
     say(f"wrote {out}/{{{', '.join(p.name for p in result.files)}}}")
     if as_json:
-        print_json(metrics)
+        print_json({**metrics, **(extra or {})})
     if last.outcome in ("rejected", "failed"):
         print(f"skysim: error: {last.reason}", file=sys.stderr)
         return 4 if last.outcome == "rejected" else 3

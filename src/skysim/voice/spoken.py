@@ -16,7 +16,7 @@ _TENS = {v // 10: k for k, v in TENS.items()}
 _UNITS = {"m": "meters", "cm": "centimeters", "mm": "millimeters", "ft": "feet",
           "deg": "degrees", "°": "degrees", "%": "percent", "s": "seconds", "x": "by",
           "d": "d", "rad": "radians", "in": "inches", "yd": "yards"}
-_NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)(m|cm|mm|ft|deg|°|%|x|d|rad)?(?![\w.])",
+_NUMBER = re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?)(m|cm|mm|ft|deg|°|%|x|d|rad)?(?!\w|\.\d)",
                      re.IGNORECASE)
 _SPOKEN = re.compile(r"[a-z']+(?: [a-z']+)*")
 _JOINS = {"three d": "3d", "two d": "2d", "three dimensional": "3d", "three dee": "3d"}

@@ -94,16 +94,15 @@ def _to_float(samples: np.ndarray) -> np.ndarray:
 
 
 def _header_duration(data: bytes) -> float | None:
-    """Seconds the RIFF header declares (data size / byte rate), or None if unknown."""
+    """Seconds of audio the RIFF header and the bytes present allow, or None if unknown."""
     order = "<" if data[:4] == b"RIFF" else ">"
     pos, byte_rate = 12, 0
     while pos + 8 <= len(data):
         chunk, size = data[pos:pos + 4], struct.unpack(order + "I", data[pos + 4:pos + 8])[0]
         if chunk == b"fmt " and size >= 12 and pos + 16 <= len(data):
             byte_rate = struct.unpack(order + "I", data[pos + 16:pos + 20])[0]
-        elif chunk == b"data":
-            if byte_rate <= 0 or size in (0, 0xFFFFFFFF):
-                return None
-            return size / byte_rate
+        elif chunk == b"data":  # a streamed WAV's size field may overstate: count bytes
+            size = min(size, len(data) - pos - 8)
+            return size / byte_rate if byte_rate > 0 else None
         pos += 8 + size + (size & 1)
     return None
