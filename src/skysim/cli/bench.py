@@ -10,6 +10,7 @@ BENCHMARKS = {
                "separation, arrival, tick time"),
     "planner": ("skysim.bench.planner", "planning latency and tokens per N, per planner and mode"),
     "sim": ("skysim.bench.sim", "real-time factor of each backend per N (quadrotor: MuJoCo)"),
+    "show": ("skysim.bench.show", "plan, validate and fly a five-scene show per N"),
     "language": ("skysim.bench.language", "commands judged geometrically per category: "
                  "fly, hold or refuse, per planner"),
     "voice": ("skysim.bench.voice", "spoken commands per voice x speed x noise: word error "
