@@ -143,3 +143,11 @@ def test_start_ground_reaches_the_config_and_is_documented(command, capsys):
     with pytest.raises(SystemExit):
         parser.parse_args([command, "--help"])
     assert "--start {hover,ground}" in capsys.readouterr().out
+
+
+def test_the_bridge_names_a_large_swarm_by_its_first_and_last_drones():
+    from skysim.cli.ros2 import _name_range
+
+    assert _name_range(["a", "b", "c"]) == "a, b, c"
+    names = [f"cf{i}" for i in range(1, 1001)]
+    assert _name_range(names) == "cf1, cf2, cf3, ..., cf1000"

@@ -59,3 +59,23 @@ def test_bytes_that_are_not_the_message_are_refused():
             decode_odometry(bad)
     with pytest.raises(MalformedSample):
         decode_twist_linear(good[:20])
+
+
+def test_many_odometries_at_once_equal_one_at_a_time_and_skip_the_malformed():
+    from skysim.ros2.cdr_read import decode_odometries
+
+    rng = np.random.default_rng(2)
+    samples = []
+    for k in range(12):
+        frame_id, child = "world" if k % 3 else "map", f"cf{k}/base_link"
+        values = rng.normal(size=10).tolist()
+        samples.append(odometry(frame_id, child, values[:3], values[3:7], values[7:]).serialize(
+            endianness=Endianness.Big if k % 4 == 0 else Endianness.Little,
+            use_version_2=k % 5 == 0))
+    samples[7] = samples[7][:100]
+    positions, orientations, linear, ok = decode_odometries(samples)
+    assert ok.tolist() == [k != 7 for k in range(12)]
+    assert np.isnan(positions[7]).all()
+    for k in np.flatnonzero(ok):
+        assert (tuple(positions[k]), tuple(orientations[k]), tuple(linear[k])) == \
+            decode_odometry(samples[k])

@@ -95,6 +95,13 @@ def _names(args: argparse.Namespace, n: int) -> list[str]:
     return drone_names(n, given.split(",") if given else None)
 
 
+def _name_range(names: list[str], shown: int = 4) -> str:
+    """The drones' names for one line: all of a few, else the first and the last."""
+    if len(names) <= shown:
+        return ", ".join(names)
+    return f"{', '.join(names[:shown - 1])}, ..., {names[-1]}"
+
+
 def handle_bridge(args: argparse.Namespace) -> int:
     import contextlib
 
@@ -114,7 +121,7 @@ def handle_bridge(args: argparse.Namespace) -> int:
                         link_factory=lambda names: DdsSwarmLink(names, args.domain),
                         attach=mcap.attach if mcap else None,
                         progress=lambda line: print(line, flush=True, file=stream))
-        print(f"bridge up: {n} drones ({', '.join(names)}), listening on "
+        print(f"bridge up: {n} drones ({_name_range(names)}), listening on "
               "/skysim/user_command, /skysim/use_apf", file=sys.stderr, flush=True)
         interrupt_on_sigterm()  # SIGTERM stops a flight like Ctrl-C: report still written
         try:

@@ -16,6 +16,9 @@ rmw_cyclonedds_cpp speaks) aligns a field to its own size; XCDR2's plain encodin
 from __future__ import annotations
 
 import struct
+from collections.abc import Sequence
+
+import numpy as np
 
 _BODY = 4
 """Bytes of the encapsulation header; alignment counts from here."""
@@ -25,6 +28,8 @@ _ENCODINGS = {0x0000: (">", 8), 0x0001: ("<", 8), 0x0006: (">", 4), 0x0007: ("<"
 
 _ODOMETRY_NUMBERS = 7 + 36 + 6 + 36
 """float64s after the strings: pose, its covariance, twist, its covariance."""
+_TWIST = 7 + 36
+"""float64s from pose.pose.position.x to twist.twist.linear.x."""
 
 
 class MalformedSample(ValueError):
@@ -35,18 +40,49 @@ def decode_odometry(data: bytes) -> tuple[tuple[float, ...], tuple[float, ...],
                                           tuple[float, ...]]:
     """nav_msgs/msg/Odometry -> (position (3,) m, orientation (x, y, z, w), twist linear
     (3,) m/s in the child frame)."""
+    order, at = odometry_layout(data)
+    pose = struct.unpack_from(order + "7d", data, at)
+    linear = struct.unpack_from(order + "3d", data, at + _TWIST * 8)
+    return pose[:3], pose[3:], linear
+
+
+def decode_odometries(samples: Sequence[bytes]) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                         np.ndarray]:
+    """M Odometry samples at once -> (positions (M, 3) m, orientations (M, 4) (x, y, z, w),
+    twist linear (M, 3) m/s, ok (M,) bool): samples of one layout are read as one numpy
+    block; a malformed one is not ok (its rows NaN)."""
+    m = len(samples)
+    numbers = np.full((m, 10), np.nan)
+    ok = np.zeros(m, dtype=bool)
+    groups: dict[tuple[int, str, int], list[int]] = {}
+    for k, data in enumerate(samples):
+        try:
+            order, at = odometry_layout(data)
+        except MalformedSample:
+            continue
+        groups.setdefault((len(data), order, at), []).append(k)
+    for (length, order, at), rows in groups.items():
+        block = np.frombuffer(b"".join([samples[k] for k in rows]), np.uint8)
+        block = block.reshape(len(rows), length)
+        numbers[rows, :7] = block[:, at: at + 56].copy().view(order + "f8")
+        numbers[rows, 7:] = block[:, at + _TWIST * 8: at + (_TWIST + 3) * 8].copy().view(
+            order + "f8")
+        ok[rows] = True
+    return numbers[:, :3], numbers[:, 3:7], numbers[:, 7:], ok
+
+
+def odometry_layout(data: bytes) -> tuple[str, int]:
+    """(struct byte order, offset of pose.pose.position.x) of an Odometry sample, after
+    checking it holds the whole message."""
     order, cap = _encoding(data)
     try:
         at = _past_string(data, _BODY + 8, order, cap)  # header: stamp, then frame_id
-        at = _past_string(data, at, order, cap)  # child_frame_id
-        at = _aligned(at, 8, cap)
-        pose = struct.unpack_from(order + "7d", data, at)
-        linear = struct.unpack_from(order + "3d", data, at + (7 + 36) * 8)  # past covariance
+        at = _aligned(_past_string(data, at, order, cap), 8, cap)  # child_frame_id
     except struct.error as error:
         raise MalformedSample(f"truncated Odometry ({len(data)} bytes): {error}") from None
     if len(data) < at + _ODOMETRY_NUMBERS * 8:
         raise MalformedSample(f"truncated Odometry ({len(data)} bytes)")
-    return pose[:3], pose[3:], linear
+    return order, at
 
 
 def decode_twist_linear(data: bytes) -> tuple[float, float, float]:

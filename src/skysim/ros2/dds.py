@@ -23,7 +23,7 @@ import numpy as np
 from skysim.errors import BackendUnavailable
 from skysim.frames import identity
 from skysim.ros2.cdr import OdometryBatch, TwistBatch, encode_pose_array
-from skysim.ros2.cdr_read import MalformedSample, decode_odometry, decode_twist_linear
+from skysim.ros2.cdr_read import MalformedSample, decode_odometries, decode_twist_linear
 from skysim.ros2.names import (
     COMMAND_TOPIC,
     EVENTS_TOPIC,
@@ -157,17 +157,17 @@ class DdsSwarmLink:
     def poll_odometry(self) -> None:
         """Take every new odometry sample; keep the latest per drone, stamped on arrival.
         A malformed sample is skipped, as if it had not come."""
-        for i, reader in enumerate(self._odom):
-            data = take_latest_encoded(reader)
-            if data is None:
-                continue
-            try:
-                self.positions[i], self.orientations[i], self.velocities[i] = \
-                    decode_odometry(data)
-            except MalformedSample:
-                continue
-            self.seen[i] = True
-            self.received_s[i] = time.monotonic()
+        taken = [(i, take_latest_encoded(reader)) for i, reader in enumerate(self._odom)]
+        drones = [i for i, data in taken if data is not None]
+        if not drones:
+            return
+        positions, orientations, velocities, ok = decode_odometries(
+            [data for _, data in taken if data is not None])
+        fresh = np.asarray(drones)[ok]
+        self.positions[fresh], self.orientations[fresh] = positions[ok], orientations[ok]
+        self.velocities[fresh] = velocities[ok]
+        self.seen[fresh] = True
+        self.received_s[fresh] = time.monotonic()
 
     def publish_cmd_vel(self, velocities: np.ndarray) -> None:
         """velocities: (N, 3) m/s, in the frame the drones read (see `Ros2Backend`); one
