@@ -100,3 +100,19 @@ def test_cbf_keeps_r_safe_plus_the_uncertainty(solver):
     assert _approach(CbfFilter(config), 0.0) >= r_safe - 1e-9
     closest = _approach(CbfFilter(config), 0.6)
     assert r_safe + 0.6 - 1e-9 <= closest < r_safe + 0.6 + 0.05, closest
+
+
+def test_orca_holds_the_uncertain_drone_and_keeps_most_of_the_grown_distance():
+    from skysim.safety.orca import OrcaFilter
+
+    config = replace(Config(), filter="orca")
+    r_safe = config.apf.r_min + config.cbf.margin_m
+    plain = _approach(OrcaFilter(config), 0.0)
+    grown = _approach(OrcaFilter(config), 0.6)
+    assert plain >= r_safe - 0.05, plain
+    assert grown >= r_safe + 0.6 - 0.05, (plain, grown)  # measured 1.48 m (0.91 plain)
+    filter_ = OrcaFilter(config)
+    _approach(filter_, 0.6, seconds=0.5)
+    assert filter_._sim.getAgentRadius(filter_._agents[0]) == pytest.approx(r_safe / 2 + 0.6)
+    _approach(filter_, 0.0, seconds=0.5)  # data back: the radius shrinks again
+    assert filter_._sim.getAgentRadius(filter_._agents[0]) == pytest.approx(r_safe / 2)

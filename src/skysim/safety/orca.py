@@ -14,6 +14,13 @@ horizon TIME_HORIZON_S. ORCA guarantees collision avoidance only for its own int
 and within its time horizon; d_min below r_min is possible and is what the benchmark
 measures. The per-drone Python calls into the binding (set/get one agent at a time) are
 the binding's API; there is no batch call.
+
+Uncertain drones (``SwarmState.uncertainty_m``, `skysim.safety.uncertainty`): drone i's
+agent radius grows by u_i, so a pair keeps r_safe + u_i + u_j as in the APF and the CBF;
+it is given zero preferred and current velocity and commanded zero. ORCA shares each
+avoidance between the two agents and a held drone does not take its half, so nothing
+guarantees the grown distance (the CBF does); a neighbour flying straight at a drone held
+with u = 0.6 m passed it at 1.48 m (r_safe + u = 1.405 m; 0.91 m with u = 0).
 """
 
 from __future__ import annotations
@@ -25,6 +32,7 @@ import numpy as np
 from skysim.config import Config
 from skysim.errors import BackendUnavailable
 from skysim.safety.apf import attraction, check_inputs, row_norms
+from skysim.safety.uncertainty import uncertainty_of
 from skysim.types import FilterResult, SwarmState
 
 NEIGHBOR_DIST_M = 3.0
@@ -58,6 +66,7 @@ class OrcaFilter:
         self.dt = config.sim.dt
         self._sim: Any = None
         self._agents: list[int] = []
+        self._grown = np.zeros(0)  # the uncertainty each agent's radius was last grown by
 
     def _simulator(self, n: int, dt: float) -> Any:
         if self._sim is None or len(self._agents) != n or dt != self.dt:
@@ -66,7 +75,19 @@ class OrcaFilter:
                                                 TIME_HORIZON_S, self.radius_m,
                                                 self.apf.v_max)
             self._agents = [self._sim.addAgent((0.0, 0.0, 0.0)) for _ in range(n)]
+            self._grown = np.zeros(n)
         return self._sim
+
+    def _grow(self, sim: Any, u: np.ndarray) -> None:
+        """Agent radii radius_m + u (N,) m and a neighbour distance that reaches them
+        (set only where they changed: the binding has no batch call)."""
+        reach = NEIGHBOR_DIST_M + 2.0 * float(u.max(initial=0.0))
+        for k in np.flatnonzero(u != self._grown):
+            sim.setAgentRadius(self._agents[k], self.radius_m + float(u[k]))
+        if u.max(initial=0.0) != self._grown.max(initial=0.0):
+            for agent in self._agents:
+                sim.setAgentNeighborDist(agent, reach)
+        self._grown = u.copy()
 
     def filter(self, state: SwarmState, goals: np.ndarray, dt: float) -> FilterResult:
         """goals: (N, 3) m, world; dt: s. Returns ORCA velocities (N, 3) m/s, world."""
@@ -75,15 +96,21 @@ class OrcaFilter:
         if not self.apf.clamp_attraction:
             nominal *= (self.apf.v_max / np.maximum(row_norms(nominal), self.apf.v_max))[:, None]
         sim = self._simulator(p.shape[0], dt)
-        positions, velocities = p.tolist(), np.asarray(state.velocities).tolist()
-        preferred = nominal.tolist()
+        uncertain = uncertainty_of(state)
+        u = np.zeros(p.shape[0]) if uncertain is None else uncertain
+        self._grow(sim, u)
+        held = u > 0
+        nominal[held] = 0.0
+        velocities = np.where(held[:, None], 0.0, np.asarray(state.velocities, dtype=float))
+        positions, velocities, preferred = p.tolist(), velocities.tolist(), nominal.tolist()
         for k, agent in enumerate(self._agents):
             sim.setAgentPosition(agent, tuple(positions[k]))
             sim.setAgentVelocity(agent, tuple(velocities[k]))
             sim.setAgentPrefVelocity(agent, tuple(preferred[k]))
         sim.doStep()
-        u = np.array([sim.getAgentVelocity(agent) for agent in self._agents], dtype=np.float64)
-        u = u.reshape(p.shape)
-        u *= (self.apf.v_max / np.maximum(row_norms(u), self.apf.v_max))[:, None]
-        change = row_norms(u - nominal)
-        return FilterResult(u, change > 1e-9, {"intervention_mps": change})
+        cmd = np.array([sim.getAgentVelocity(agent) for agent in self._agents],
+                       dtype=np.float64).reshape(p.shape)
+        cmd *= (self.apf.v_max / np.maximum(row_norms(cmd), self.apf.v_max))[:, None]
+        cmd[held] = 0.0
+        change = row_norms(cmd - nominal)
+        return FilterResult(cmd, change > 1e-9, {"intervention_mps": change})
