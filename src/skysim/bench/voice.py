@@ -79,16 +79,18 @@ def run_one(typed: str, drones: int, voice: str, wpm: int, snr: float | None,
     heard = cached_transcriber(config).transcribe(audio, rate)
     latency = time.perf_counter() - began
     sure = heard.confidence >= config.voice.min_confidence
-    goals = plan_goals(for_planner(heard.text), drones, config) if sure else None
+    goals = plan_goals(for_planner(heard.text), drones, config)
     want = plan_goals(typed, drones, config)
     if want is None:
         raise InvalidInput(f"benchmark command {typed!r} does not plan for {drones} drones")
-    flown = goals is not None
-    correct = flown and same_goals(goals, want)
+    planned = goals is not None
+    right = planned and same_goals(goals, want)
+    flown = sure and planned
     return {"command": typed, "spoken": spoken, "voice": voice, "wpm": wpm,
             "snr_db": snr, "transcript": heard.text, "confidence": round(heard.confidence, 4),
-            "wer": round(word_error_rate(spoken, heard.text), 4), "flown": flown,
-            "correct": correct, "wrong_flown": flown and not correct,
+            "wer": round(word_error_rate(spoken, heard.text), 4), "planned": planned,
+            "plan_right": right, "flown": flown, "correct": flown and right,
+            "wrong_flown": flown and not right,
             "duration_s": round(heard.duration_s, 3), "latency_s": round(latency, 4)}
 
 

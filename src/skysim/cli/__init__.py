@@ -14,13 +14,13 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from skysim.cli import bench, experiment, plan, replay, ros2, run, serve, show
+from skysim.cli import bench, experiment, listen, plan, replay, ros2, run, serve, show
 from skysim.cli.options import OneLineParser
 from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
 
 __all__ = ["build_parser", "main"]
 
-VERBS = (plan, run, show, experiment, bench, serve, replay, ros2)
+VERBS = (plan, run, listen, show, experiment, bench, serve, replay, ros2)
 """The verb modules, in the order ``skysim --help`` lists them."""
 
 EXAMPLES = """examples:
@@ -29,6 +29,7 @@ EXAMPLES = """examples:
   skysim run --scenario scenarios/swap.toml --drones 10 --out runs/swap
   skysim experiment paper --out runs/paper
   skysim bench control --drones 30,300,1000 --json bench.json
+  skysim plan --audio command.wav --drones 10 --json
   skysim ros2 bridge --drones 3 --cmd-vel-frame body --out runs/dds
 
 config: --config FILE.toml, sections [planner] [llm] [apf] [geofence] [sim] [cbf]

@@ -60,7 +60,7 @@ WRITTEN_ONLY: dict[str, str] = {
     "cm": "centimeters", "cols": "columns", "cw": "clockwise", "deg": "degrees",
     "ft": "feet", "fwd": "forward", "mtr": "meter", "pls": "please", "plz": "please",
     "rtb": "", "rth": "", "rtl": "", "sq": "square", "yd": "yard", "yall": "",
-    "uav": "", "uavs": "", "inf": "", "threedim": "three d",
+    "uav": "", "uavs": "", "inf": "", "threedim": "three d", "km": "kilometers",
     "couldnt": "couldn't", "didnt": "didn't", "doesnt": "doesn't", "dont": "don't",
     "isnt": "isn't", "mustnt": "mustn't", "neednt": "needn't", "shouldnt": "shouldn't",
     "wouldnt": "wouldn't",

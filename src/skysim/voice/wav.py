@@ -70,9 +70,9 @@ def _read(data: bytes) -> tuple[int, np.ndarray]:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", wavfile.WavFileWarning)
             rate, samples = wavfile.read(io.BytesIO(data), mmap=False)
-    except (ValueError, EOFError, struct.error, OSError) as error:
+    except Exception as error:  # scipy raises ValueError, EOFError, UnboundLocalError, ...
         reason = str(error).splitlines()[0] if str(error) else type(error).__name__
-        raise InvalidInput(f"audio is not a readable WAV file: {reason}") from None
+        raise InvalidInput(f"audio is not a readable WAV file: {reason[:120]}") from None
     if not 0 < rate <= MAX_RATE:
         raise InvalidInput(f"audio sample rate {rate} Hz is out of range (1..{MAX_RATE})")
     if samples.ndim == 2 and samples.shape[1] == 0:
