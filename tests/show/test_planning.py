@@ -77,3 +77,25 @@ def test_timeline_samples_are_continuous_across_segments(five_shapes):
     for start in timeline.starts[1:]:
         before, after = timeline.sample(np.array([start - 1e-7, start + 1e-7]))[0]
         np.testing.assert_allclose(before, after, atol=1e-5)
+
+
+def test_a_scene_of_several_steps_gets_one_transition_per_step():
+    data = {"drones": 4, "scene": [
+        {"command": "form a line at height 2 m, then form a square at height 3 m",
+         "hold_s": 1}]}
+    plan = plan_show(show_from_dict(data))
+    scene = plan.scenes[0]
+    assert scene.steps == ("form a line at height 2 m", "form a square at height 3 m")
+    assert len(scene.resolutions) == 2
+    end = plan.timeline.sample(np.array([plan.timeline.duration_s]))[0][0]
+    np.testing.assert_allclose(end[:, 2], 3.0)
+
+
+def test_landing_pairs_on_the_ground_do_not_count():
+    data = {"drones": 9, "scene": [{"command": "form a grid at height 2 m", "hold_s": 0},
+                                   {"command": "land", "hold_s": 1}]}
+    plan = plan_show(show_from_dict(data))
+    summary = show_series(plan.timeline, 0.05).summary(plan.limits)
+    assert summary["valid"], summary["problems"]
+    end = plan.timeline.sample(np.array([plan.timeline.duration_s]))[0][0]
+    np.testing.assert_allclose(end[:, 2], 0.0)

@@ -70,7 +70,8 @@ def handle(args: argparse.Namespace) -> int:
         say(f"flown ({flight['filter']}, {flight['backend']}): {flight['collisions']} "
             f"collisions · filter intervened on {100 * flight['intervention_fraction']:.2f} % "
             f"of drone-ticks (max {flight['max_deviation_mps']:.3f} m/s)")
-    say(f"wrote {out}/show.json, trajectories.csv, crazyswarm2/ and the flight's files")
+    flown = " and the flight's files" if flight is not None else ""
+    say(f"wrote {out}/show.json, trajectories.csv, crazyswarm2/{flown}")
     if args.json:
         print_json(report)
     collided = bool(flight and flight["collisions"])
