@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from skysim.control.session import Session
+from skysim.planners.offline import OfflinePlanner
 from skysim.run import RunRecorder, run_settings
 from skysim.scenario import Step
 from skysim.show.planning import ShowPlan
@@ -112,7 +113,10 @@ def fly_show(plan: ShowPlan, out_dir: str | Path | None = None, *,
     meter = InterventionMeter(plan.start, config.apf.kp)
     steps = [Step(scene.command) for scene in plan.scenes]
     mcap_files: list[Path] = []
-    session = Session(config, plan.n, plan.start, recorder=MultiRecorder(recorder, meter))
+    # the flight never plans: the offline planner stands in, so an LLM planner named in
+    # the config (used to plan the scenes) is not built again without need
+    session = Session(config, plan.n, plan.start, recorder=MultiRecorder(recorder, meter),
+                      planner=OfflinePlanner())
     if out_dir is not None:
         from skysim.telemetry.mcap_recorder import RunRecording
 
