@@ -99,3 +99,9 @@ def test_landing_pairs_on_the_ground_do_not_count():
     assert summary["valid"], summary["problems"]
     end = plan.timeline.sample(np.array([plan.timeline.duration_s]))[0][0]
     np.testing.assert_allclose(end[:, 2], 0.0)
+
+
+def test_a_single_drone_show_has_no_pair_and_is_valid():
+    plan = plan_show(show_from_dict({"drones": 1, "scene": [{"command": "move 2 m forward"}]}))
+    summary = show_series(plan.timeline, 0.05).summary(plan.limits)
+    assert summary["valid"] and summary["min_distance_m"] is None

@@ -62,7 +62,9 @@ def handle(args: argparse.Namespace) -> int:
                       progress=say)
     report = result.report
     verdict = "valid" if result.valid else "NOT valid: " + "; ".join(report["problems"])
-    say(f"show {verdict} · closest pair {report['min_distance_m']:.3f} m · fastest "
+    closest = report["min_distance_m"]
+    pair = "no pair" if closest is None else f"{closest:.3f} m"
+    say(f"show {verdict} · closest pair {pair} · fastest "
         f"{report['max_speed_mps']:.2f} m/s · largest accel {report['max_accel_mps2']:.2f} "
         f"m/s² · {report['duration_s']:.1f} s")
     flight = report.get("flight")

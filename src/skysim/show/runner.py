@@ -66,7 +66,8 @@ def run_show(spec: ShowSpec, out_dir: str | Path | None = None, *, n: int | None
         files += [write_metrics_json(out / "show.json", report),
                   write_trajectories(plan.timeline, out / "trajectories.csv",
                                      spec.limits.sample_dt_s)]
-        files += write_crazyswarm2(plan.timeline, out / "crazyswarm2")[:1]
+        write_crazyswarm2(plan.timeline, out / "crazyswarm2")
+        files.append(out / "crazyswarm2")
         if plots:
             from skysim.show.figure import FIGURE, plot_validation
 
