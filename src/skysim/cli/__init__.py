@@ -4,7 +4,8 @@ One module per verb, each with ``add(commands)`` and its handler(s); the options
 share are in `skysim.cli.options` (and the ``--llm-*`` flags in `skysim.cli.llm_options`).
 
 Exit codes: 0 success; 1 other SkySim error; 2 bad usage or input; 3 command not
-understood; 4 plan rejected (unsafe); 5 flown but not converged (``run`` only);
+understood; 4 plan rejected (unsafe); 5 flown but not converged (``run``), or a show
+not valid or collided (``show``);
 130 interrupted. Errors are one line on stderr, never a traceback.
 """
 
