@@ -20,6 +20,7 @@ from skysim.web.app import create_app
 from skysim.web.live import LiveSession
 from skysim.web.voice import MAX_VOICE_BYTES, Heard, reply
 from skysim.web.voice_process import WorkerLate, WorkerProcess
+from skysim.web.voice_worker import nearest
 
 SPOKEN = SPOKEN_CIRCLE
 
@@ -98,9 +99,13 @@ def test_ten_minutes_is_refused_by_its_size_before_it_is_read(station):
 
 
 def test_an_unsure_transcript_is_not_understood_and_offers_the_nearest_command():
-    unsure = reply(Heard("form a circle of radius tree", 0.2, 2.0, "pocketsphinx", 0.3), 0.5)
+    assert nearest("form a circle of radius tree").startswith("form a circle of radius three")
+    assert nearest("make a three d cube") == "form a 3d cube"  # as the planner reads it
+    assert nearest("") is None
+    unsure = reply(Heard("form a circle of radius tree", 0.2, 2.0, "pocketsphinx", 0.3,
+                         nearest="form a circle of radius three metres"), 0.5)
     assert not unsure["understood"] and "0.20 < 0.50" in unsure["reason"]
-    assert "did_you_mean" in unsure
+    assert unsure["did_you_mean"] == "form a circle of radius three metres"
     nothing = reply(Heard("", 0.0, 2.0, "pocketsphinx", 0.3), 0.5)
     assert not nothing["understood"] and nothing["did_you_mean"] is None
     sure = reply(Heard("form a circle", 0.9, 2.0, "pocketsphinx", 0.3), 0.5)
@@ -123,7 +128,8 @@ def test_the_loop_keeps_ticking_while_a_long_recording_is_transcribed(station, s
           f"{len(during)} ticks meanwhile, longest gap {gaps.max() * 1e3:.0f} ms")
     assert ended - began > 0.5  # long enough to matter
     assert len(during) >= 0.6 * (ended - began) / live.config.sim.dt
-    assert gaps.max() < 3 * live.config.sim.dt, f"a {gaps.max() * 1e3:.0f} ms gap"
+    # 50-75 ms here on 2 idle cores (in a thread: 2.0 s); slack for cores other jobs share
+    assert gaps.max() < 0.3, f"a {gaps.max() * 1e3:.0f} ms gap"
 
 
 def test_a_worker_that_dies_is_replaced_on_the_next_recording(station, said):

@@ -53,6 +53,8 @@ class Heard:
     duration_s: float
     transcriber: str
     latency_s: float
+    nearest: str | None = None
+    """The nearest command the planner understands, for a doubtful transcript."""
 
 
 class VoiceInput:
@@ -130,21 +132,12 @@ def reply(heard: Heard, min_confidence: float) -> dict[str, Any]:
         "latency_s": round(heard.latency_s, 3),
     }
     if not understood:
-        out["did_you_mean"] = _did_you_mean(heard.text)
+        out["did_you_mean"] = heard.nearest
         out["reason"] = (f"heard nothing I can use (confidence {heard.confidence:.2f})"
                          if not heard.text else
                          f"not sure enough: confidence {heard.confidence:.2f} < "
                          f"{min_confidence:.2f}; not flown")
     return out
-
-
-def _did_you_mean(text: str) -> str | None:
-    """The nearest command the planner understands, when the voice package offers one."""
-    try:
-        from skysim.voice import did_you_mean  # type: ignore[attr-defined]
-    except ImportError:
-        return None
-    return did_you_mean(text)
 
 
 def _decode(data: bytes, max_seconds: float) -> tuple[np.ndarray, int]:

@@ -26,15 +26,18 @@ HEADER = struct.Struct("<Q")
 
 def handle(request: tuple[str, Config, Any]) -> tuple[str, Any]:
     """("build", config, None) -> ("ok", None); ("transcribe", config, (audio, rate)) ->
-    ("ok", the transcript's fields and latency_s). Failures come back as ("invalid" |
-    "failed", a one-line reason): plain data, never a pickled exception."""
+    ("ok", the transcript's fields, latency_s, and the nearest known command when it is
+    doubtful). Failures come back as ("invalid" | "failed", a one-line reason): plain data,
+    never a pickled exception."""
     kind, config, args = request
     from skysim.voice import cached_transcriber
+    from skysim.voice.judge import known_commands
 
     began = time.perf_counter()
     try:
         transcriber = cached_transcriber(config)
         if kind == "build":
+            known_commands()  # what "did you mean" searches, loaded once
             return "ok", None
         transcript = transcriber.transcribe(*args)
     except InvalidInput as error:
@@ -46,7 +49,18 @@ def handle(request: tuple[str, Config, Any]) -> tuple[str, Any]:
     return "ok", {"text": transcript.text, "confidence": float(transcript.confidence),
                   "duration_s": float(transcript.duration_s),
                   "transcriber": transcript.transcriber,
-                  "latency_s": time.perf_counter() - began}
+                  "latency_s": time.perf_counter() - began,
+                  "nearest": nearest(transcript.text) if transcript.confidence <
+                  config.voice.min_confidence else None}
+
+
+def nearest(text: str) -> str | None:
+    """The command the offline planner understands nearest to ``text``, as the planner
+    reads it ("did you mean ...?"); None for no words."""
+    from skysim.voice.judge import nearest_command
+    from skysim.voice.spoken import for_planner
+
+    return for_planner(nearest_command(text)) if text else None
 
 
 def read_message(stream: BinaryIO) -> Any | None:
