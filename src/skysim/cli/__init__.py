@@ -15,13 +15,13 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from skysim.cli import bench, experiment, listen, plan, replay, ros2, run, serve, show
+from skysim.cli import bench, experiment, listen, plan, replay, ros2, run, serve, show, sweep
 from skysim.cli.options import OneLineParser
 from skysim.errors import CommandNotUnderstood, InvalidInput, PlanRejected, SkySimError
 
 __all__ = ["build_parser", "main"]
 
-VERBS = (plan, run, listen, show, experiment, bench, serve, replay, ros2)
+VERBS = (plan, run, listen, show, sweep, experiment, bench, serve, replay, ros2)
 """The verb modules, in the order ``skysim --help`` lists them."""
 
 EXAMPLES = """examples:

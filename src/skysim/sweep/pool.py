@@ -1,0 +1,84 @@
+"""Run episodes in a local process pool and hand back each row as it finishes.
+
+Processes are started with ``spawn`` (a clean interpreter each: no state inherited from the
+driver) and single-threaded BLAS (`SINGLE_THREAD_ENV`), so K workers use K cores and an
+episode computes the same numbers wherever it runs. A worker whose driver dies (SIGKILL)
+exits within a second instead of flying on for nobody.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+import threading
+import time
+from collections.abc import Iterator, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
+from typing import Any
+
+from skysim.errors import SkySimError
+from skysim.sweep.episode import run_episode
+from skysim.sweep.spec import Episode
+
+SINGLE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                     "MKL_NUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
+"""Set in every worker: one core per episode (Ray sets these per task as well)."""
+
+
+def schedule(episodes: Sequence[Episode]) -> list[Episode]:
+    """The order to start them: largest swarms first (the longest episodes, usually), so
+    the last ones to finish are short and the workers end together."""
+    return sorted(episodes, key=lambda e: (-int(e.axes["drones"]), e.index))
+
+
+def pool_rows(episodes: Sequence[Episode], workers: int,
+              report_dir: str | None = None) -> Iterator[dict[str, Any]]:
+    """Each episode's row, in the order they finish, from ``workers`` processes."""
+    if not episodes:
+        return
+    context = multiprocessing.get_context("spawn")
+    with single_threaded():
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
+                                   initializer=_init_worker, initargs=(os.getpid(),))
+        futures: list[Future] = [pool.submit(run_episode, episode, report_dir)
+                                 for episode in schedule(episodes)]
+    try:
+        for future in as_completed(futures):
+            yield future.result()
+    except BrokenProcessPool:
+        raise SkySimError("a sweep worker process died (out of memory?); the episodes "
+                          "finished are journaled: rerun with --resume") from None
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+@contextmanager
+def single_threaded() -> Iterator[None]:
+    """`SINGLE_THREAD_ENV` in os.environ while workers start (they inherit it)."""
+    saved = {name: os.environ.get(name) for name in SINGLE_THREAD_ENV}
+    os.environ.update(SINGLE_THREAD_ENV)
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+def _init_worker(driver_pid: int) -> None:
+    """Warm the imports, and exit when the driver is gone."""
+    from skysim.plugins import load_plugins
+    from skysim.run import fly  # noqa: F401  (imported once, before the first episode)
+
+    load_plugins()
+    threading.Thread(target=_watch_driver, args=(driver_pid,), daemon=True).start()
+
+
+def _watch_driver(driver_pid: int) -> None:
+    while os.getppid() == driver_pid:
+        time.sleep(0.5)
+    os._exit(1)
