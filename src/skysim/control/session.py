@@ -97,7 +97,8 @@ class Session:
         self.realtime = realtime
         self.progress = progress or (lambda message: None)
         self.heartbeat = heartbeat or (lambda message: None)
-        self.ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min)
+        self.ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min,
+                               v_max=config.apf.v_max)
         self.outcomes: list[CommandOutcome] = []
         self._traffic: str | None = None
         self._next_deadline = time.perf_counter()

@@ -19,6 +19,8 @@ class PlanContext:
     geofence: Geofence = field(default_factory=Geofence)
     r_min: float = ApfParams().r_min
     """Safety radius, m: formations spaced closer than this get a warning."""
+    v_max: float = ApfParams().v_max
+    """Speed limit of the safety filter, m/s: a moving formation must stay within it."""
     home: np.ndarray | None = None
     """Where each drone started, (N, 3) m, world ("return home"); None when unknown."""
     hint: str | None = None

@@ -27,6 +27,8 @@ def describe(spec: dict[str, Any]) -> str:
         return _shape(spec)
     if kind in ("relative", "transform"):
         return _relative(spec)
+    if kind == "motion":
+        return _motion(spec)
     if kind == "steps":
         return ", then ".join(describe(step) for step in spec.get("steps", []))
     return "explicit points"
@@ -95,6 +97,40 @@ def _relative(spec: dict[str, Any]) -> str:
         "mirror": lambda: f"a mirror image {spec.get('mirror', 'left to right')}",
     }
     return texts.get(action, lambda: f"the action '{action}'")()
+
+
+def _motion(spec: dict[str, Any]) -> str:
+    """"spinning at 12 deg/s counter-clockwise for 15 s about (0, 0)" (a resolved motion, or
+    what a command said of one)."""
+    motion = spec.get("motion")
+    duration = spec.get("duration_s")
+    ramp = float(spec.get("ramp_s") or 0.0)
+    lasting = "" if duration is None else f" for {_number(float(duration) - ramp)} s"
+    if ramp:
+        lasting += f" (+{_number(ramp)} s to start and stop)"
+    if motion == "hold":
+        return f"holding position{lasting}"
+    if motion in ("spin", "orbit"):
+        rate = spec.get("rate_deg_s")
+        sense = "clockwise" if spec.get("clockwise") or (rate is not None and rate < 0) \
+            else "counter-clockwise"
+        speed = f" at {_number(abs(float(rate)))} deg/s" if rate is not None else ""
+        if spec.get("period_s") is not None:
+            speed += f", one turn every {_number(float(spec['period_s']))} s"
+        about = spec.get("about_m") or spec.get("pivot")
+        where = f" about {_point(about)}" if about else ""
+        verb = "orbiting" if motion == "orbit" else "spinning"
+        return f"{verb}{speed} {sense}{lasting}{where}"
+    amplitude = spec.get("amplitude_m")
+    period = spec.get("period_s")
+    every = "" if period is None else f" every {_number(float(period))} s"
+    if motion == "breathe":
+        size = "" if amplitude is None else f" by {_number(abs(float(amplitude)))} m"
+        first = "shrinking and growing" if spec.get("clockwise") or (
+            amplitude is not None and amplitude < 0) else "growing and shrinking"
+        return f"breathing: {first}{size}{every}{lasting}"
+    high = "" if amplitude is None else f" {_number(abs(float(amplitude)))} m high"
+    return f"a wave{high} along the formation{every}{lasting}"
 
 
 def _resize(spec: dict[str, Any]) -> str:

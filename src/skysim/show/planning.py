@@ -106,7 +106,8 @@ def plan_show(spec: ShowSpec, n: int | None = None, *, resolve: bool = True,
         load_plugins()
         planner = PLANNERS.create(config.planner.name, config)
     start = start_positions(n, config.sim, config.geofence, config.seed)
-    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min, home=start)
+    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min, home=start,
+                      v_max=config.apf.v_max)
     limits = path_limits(config, spec.limits)
     current, clock = start, 0.0
     segments: list[Segment] = []

@@ -43,10 +43,13 @@ UNITS: dict[str, tuple[str, float]] = {
     "turn": ("turn", 1.0), "turns": ("turn", 1.0),
     "revolution": ("turn", 1.0), "revolutions": ("turn", 1.0),
     "%": ("percent", 0.01), "percent": ("percent", 0.01),
+    "s": ("time", 1.0), "sec": ("time", 1.0), "secs": ("time", 1.0), "second": ("time", 1.0),
+    "seconds": ("time", 1.0), "min": ("time", 60.0), "mins": ("time", 60.0),
+    "minute": ("time", 60.0), "minutes": ("time", 60.0),
 }
 # "a metre", "an inch": the article counts as one (only for spelled-out unit words)
 ARTICLE_UNITS = {"meter", "metre", "foot", "yard", "inch", "centimeter", "centimetre",
-                 "turn", "revolution", "degree", "radian"}
+                 "turn", "revolution", "degree", "radian", "second", "minute"}
 
 # ---------------------------------------------------------------- shapes
 # phrase -> canonical shape; longer phrases win over shorter ones
@@ -113,7 +116,7 @@ TALL_SHAPES = {"tree", "pyramid", "helix", "cylinder"}
 UNSUPPORTED_SHAPES = {
     "dodecahedron", "icosahedron", "prism", "hemisphere", "dome", "smiley", "arrow", "cross",
     "crescent", "moon", "infinity",
-    "wave", "sine", "zigzag", "rhombus", "diamond", "trapezoid", "parallelogram",
+    "sine", "zigzag", "rhombus", "diamond", "trapezoid", "parallelogram",
 }
 
 CUBE_MODES = {

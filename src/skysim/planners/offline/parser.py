@@ -26,7 +26,9 @@ from skysim.planners.offline.relative import (
 )
 from skysim.planners.offline.roles import bind
 from skysim.planners.offline.shapes import parse_shape
+from skysim.planners.offline.timed import find_motion, parse_motion
 from skysim.planners.readback import describe
+from skysim.planners.timed import MotionRequest
 
 _SHAPE_PHRASES = sorted(lx.SHAPE_WORDS, key=lambda p: -len(p.split()))
 _SHAPE_VERBS = {*lx.FORM_VERBS, *lx.SHAPE_ADJECTIVES, "fly", "flying", "put", "hover",
@@ -46,7 +48,7 @@ _NEW_MARKERS = {"a", "an", "into", "in", "as", "of", *lx.FORM_VERBS}
 class ParseResult:
     """A parsed command: the spec, the parser's assumptions and warnings, drones said."""
 
-    spec: FormationSpec | RelativeSpec
+    spec: FormationSpec | RelativeSpec | MotionRequest
     notes: tuple[str, ...] = ()
     warnings: tuple[str, ...] = ()
     drones: int | None = None
@@ -77,7 +79,7 @@ class ShapeMention:
         return self.index + len(self.word.split())
 
 
-def parse_command(text: str) -> FormationSpec | RelativeSpec:
+def parse_command(text: str) -> FormationSpec | RelativeSpec | MotionRequest:
     """What ``text`` asks for; raises `CommandNotUnderstood` (see `parse`)."""
     return parse(text).spec
 
@@ -113,6 +115,9 @@ def _interpret(words: Scan) -> ParseResult:
         return ParseResult(RelativeSpec("hold"), (f"read '{said}' as: hold position",))
     mentions = find_shapes(words)
     new = [m for m in mentions if not m.reference]
+    motion = find_motion(words)
+    if motion is not None:
+        return _motion_result(words, motion, mentions)
     action = find_action(words)
     if new or (mentions and action is None):
         if new:  # "turn the circle into a grid": the circle is the one flying now
@@ -126,6 +131,19 @@ def _interpret(words: Scan) -> ParseResult:
     if implied is not None:
         return _shape_result(words, [ShapeMention(-1, implied, implied, False)])
     raise CommandNotUnderstood(_refusal(words))
+
+
+def _motion_result(words: Scan, motion: str, mentions: list[ShapeMention]) -> ParseResult:
+    """A moving formation: the one flying now ("spin the circle"), never a new shape."""
+    new = [m for m in mentions if not m.reference]
+    if new:
+        raise CommandNotUnderstood(f"a {motion} moves the formation flying now, but the "
+                                   f"command also names a new {new[0].shape}: form it first, "
+                                   f"then move it ('form a {new[0].word}, then spin it for "
+                                   "10 s')")
+    _use_current(words, mentions)
+    notes: list[str] = []
+    return ParseResult(parse_motion(words, motion, notes), tuple(notes))
 
 
 def find_shapes(words: Scan) -> list[ShapeMention]:

@@ -32,6 +32,7 @@ from skysim.planners.offline.parser import ParseResult, parse
 from skysim.planners.offline.relative import RelativeSpec
 from skysim.planners.offline.sequence import split_steps
 from skysim.planners.readback import describe, flight_summary, read_back
+from skysim.planners.timed import MotionRequest, motion_goals
 from skysim.types import Plan, PlanStep, SwarmState
 
 
@@ -79,6 +80,9 @@ class OfflinePlanner:
                     *result.heights))
             spec = {"kind": "shape", **result.spec.to_dict()}
             ordered = False
+        elif isinstance(result.spec, MotionRequest):
+            goals, notes, warnings, spec = motion_goals(result.spec, state, ctx)
+            ordered = True
         else:
             goals, notes, warnings = _relative_goals(result.spec, state, ctx)
             spec = result.spec.to_dict()

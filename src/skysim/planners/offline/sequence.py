@@ -24,6 +24,7 @@ _ORDER_VERBS = (
     "swap", "converge", "gather", "hover", "hold", "stay", "mirror", "flip", "spread",
     "back up", "lift off", "touch down", "rise", "increase", "decrease", "set", "switch",
     "change", "trade", "exchange", "get into", "assemble", "regroup", "shift",
+    "orbit", "breathe", "pulse", "wave",
 )
 _VERBS = "|".join(sorted({re.escape(v).replace(r"\ ", r"\s+")
                           for v in (*_ORDER_VERBS, *lx.ACTION_VERBS) if v != "keep"},
@@ -34,9 +35,11 @@ _STRONG = re.compile(
     r"next|finally|and\s+finally|lastly)\b\s*,?\s*|\s*;\s*", re.IGNORECASE)
 """Separators that always start a step: "then", "after that", ";"."""
 _SENTENCE = re.compile(r"(?<=[.!])\s+(?=[a-z])", re.IGNORECASE)
-_WEAK = re.compile(rf"\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
+_WEAK = re.compile(rf"(?<!grow)(?<!expand)(?<!shrink)(?<!contract)"
+                   rf"\s*,?\s+and\s+(?=(?:{_VERBS})\b)|\s*,\s*(?=(?:{_VERBS})\b)",
                    re.IGNORECASE)
-"""Separators that start a step only when both sides are orders: "..., and land"."""
+"""Separators that start a step only when both sides are orders: "..., and land" (not
+"grow and shrink": one breathing motion)."""
 _POLITE = re.compile(r"^\W*(?:(?:hi|hey|hello|ok|okay|so|guys)\W+)*(?:can|could|would|will)\s+"
                      r"(?:you|we|everyone|everybody|all)\b", re.IGNORECASE)
 _LEADING = re.compile(r"^\s*(?:first(?:ly)?|to\s+start|start\s+by)\b[\s,]*", re.IGNORECASE)
