@@ -31,8 +31,10 @@ demo: $(BIN)/.installed-demo
 lint: setup
 	$(BIN)/ruff check src tests benchmarks
 
+# The solo tests (wall-clock measurements that bring their own load) run after the rest.
 test: lint
-	$(BIN)/python -m pytest -n 2 -q
+	$(BIN)/python -m pytest -n 2 -q -m "not solo"
+	$(BIN)/python -m pytest -q -m solo
 
 bench: setup
 	$(BIN)/skysim bench control --drones 30,300,1000 --json runs/bench_control.json

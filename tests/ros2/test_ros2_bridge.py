@@ -238,3 +238,15 @@ def test_rclpy_entry_point_without_ros_says_how_to_get_it():
 
     with pytest.raises(BackendUnavailable, match="jazzy"):
         rclpy_node.main(["--drones", "1"])
+
+
+def test_send_with_no_bridge_listening_fails_with_a_clear_line(dds_env):
+    """A command nobody received is an error, never a silent exit 0."""
+    began = time.monotonic()
+    sender = subprocess.run([sys.executable, "-m", "skysim", "ros2", "send", "land",
+                             "--wait", "1"], env=dds_env, capture_output=True, text=True,
+                            timeout=60)
+    assert sender.returncode == 1
+    assert "nobody subscribes to /skysim/user_command" in sender.stderr
+    assert len(sender.stderr.strip().splitlines()) == 1
+    assert time.monotonic() - began < 30

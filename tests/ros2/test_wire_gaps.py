@@ -6,12 +6,14 @@ listener's process, from the bridge's first command to its last."""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "planners"))
 from llm_wire import Reply, WireServer  # noqa: E402
@@ -23,15 +25,20 @@ GRID_PROGRAM = ('{"kind": "shape", "shape": "grid", "params": {"rows": 10, "cols
                 '"spacing": 1.0}, "altitude": 2.0}')
 LOADED = 3.0
 """Largest gap allowed, in ticks, on a loaded 2-core machine (the issue's bound)."""
+STANDIN_NICE = 10
+"""The stand-in runs at low priority: it plays a simulator on another machine."""
 
 
-def fly_and_listen(env: dict, n: int, bridge_args: list[str], command: str,
-                   out: Path) -> tuple[np.ndarray, list[dict]]:
-    """Stand-in, listener and bridge as three processes; ``command`` is sent on the topic
-    once the bridge has flown (held) for a second. The listener's gaps (s) over the whole
-    time the bridge published, and the bridge's events."""
+def fly_and_listen(env: dict, n: int, bridge_args: list[str], commands: str | list[str],
+                   out: Path, standin_args: tuple[str, ...] = (), pause_s: float = 5.0,
+                   fly_limit_s: float = 120.0) -> tuple[np.ndarray, list[dict]]:
+    """Stand-in, listener and bridge as three processes; ``commands`` are sent on the topic
+    once the bridge has flown (held) for a second, ``pause_s`` apart, and the bridge runs
+    until one converges. The listener's gaps (s) over the whole time the bridge published,
+    and the bridge's events."""
     times = out / "times.json"
-    standin = _skysim("ros2", "standin", "--drones", str(n), "--duration", "200", env=env)
+    standin = _skysim("ros2", "standin", "--drones", str(n), "--duration", "200",
+                      *standin_args, env=env, preexec_fn=lambda: os.nice(STANDIN_NICE))
     listener = subprocess.Popen([sys.executable, str(LISTENER), "--out", str(times)],
                                 env=env, stderr=subprocess.PIPE, text=True)
     bridge = None
@@ -40,11 +47,12 @@ def fly_and_listen(env: dict, n: int, bridge_args: list[str], command: str,
         bridge = _skysim("ros2", "bridge", "--drones", str(n), "--out", str(out / "run"),
                          *bridge_args, env=env)
         _wait_for_line(bridge, "bridge up")
-        time.sleep(1.0)
-        sender = subprocess.run([sys.executable, "-m", "skysim", "ros2", "send", command],
-                                env=env, capture_output=True, text=True, timeout=60)
-        assert sender.returncode == 0, sender.stderr
-        _wait_for_line(bridge, "converged", stream="stdout", limit_s=120)
+        for k, command in enumerate([commands] if isinstance(commands, str) else commands):
+            time.sleep(1.0 if k == 0 else pause_s)
+            sender = subprocess.run([sys.executable, "-m", "skysim", "ros2", "send", command],
+                                    env=env, capture_output=True, text=True, timeout=60)
+            assert sender.returncode == 0, sender.stderr
+        _wait_for_line(bridge, "converged", stream="stdout", limit_s=fly_limit_s)
         bridge.terminate()
         bridge.communicate(timeout=60)
         listener.terminate()
@@ -78,3 +86,25 @@ def test_no_gap_while_a_two_second_llm_plans_100_drones(dds_env, tmp_path):  # n
     assert applied["data"]["latency_s"] >= 2.0  # the slow answer was waited for ...
     assert gaps.max() < LOADED * TICK_S, f"max gap {gaps.max() * 1e3:.0f} ms"  # ... flying
 
+
+
+SWAP = "All drones swap positions with the drone directly opposite to you."
+
+
+@pytest.mark.solo
+def test_no_gap_while_1000_drones_are_planned_guarded_and_routed_offline(dds_env,  # noqa: F811
+                                                                        tmp_path):
+    """The paper's swap for 1000 drones (the opposite matching, guard and spacing check in
+    the planning thread, then the CBF's ring-turn plan a slice per tick), flown for 5 s,
+    then superseded by "hold position". The stand-in runs at the loop's 20 Hz and at low
+    priority: it stands for a simulator on another machine, and at 50 Hz its 50,000
+    odometry messages a second would take a core of their own. Solo: stand-in, listener
+    and bridge for 1000 drones load the two cores themselves (beside the rest of the suite
+    the bridge gets a third of a core, not the ~0.6 it needs)."""
+    gaps, events = fly_and_listen(
+        dds_env, 1000, ["--filter", "cbf"], [SWAP, "hold position"], tmp_path,
+        standin_args=("--rate", "20"), fly_limit_s=60.0)
+    applied = [e["data"]["command"] for e in events if e["kind"] == "plan_applied"]
+    assert applied == [SWAP, "hold position"]
+    assert any(e["kind"] == "superseded" for e in events)
+    assert gaps.max() < LOADED * TICK_S, f"max gap {gaps.max() * 1e3:.0f} ms"

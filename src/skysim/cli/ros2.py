@@ -9,8 +9,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from skysim.cli.options import DEFAULT_DRONES, add_swarm_options, config_from_args, print_json
-from skysim.errors import InvalidInput
+from skysim.errors import BackendUnavailable, InvalidInput
 from skysim.ros2.params import FRAMES
+
+SEND_WAIT_S = 20.0
+"""How long ``send`` and ``use-apf`` wait for the bridge to subscribe and acknowledge, s."""
 
 if TYPE_CHECKING:
     from skysim.config import Config
@@ -33,11 +36,19 @@ def add(commands: argparse._SubParsersAction) -> None:
     send = sub.add_parser("send", help="publish one command on /skysim/user_command")
     send.add_argument("text", metavar="TEXT")
     _ros_options(send)
+    _wait_option(send)
     send.set_defaults(handler=handle_send)
     apf = sub.add_parser("use-apf", help="switch the bridge's filter (the paper's use_apf)")
     apf.add_argument("value", choices=["on", "off"])
     _ros_options(apf)
+    _wait_option(apf)
     apf.set_defaults(handler=handle_use_apf)
+
+
+def _wait_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--wait", type=float, default=SEND_WAIT_S, metavar="S",
+                        help="seconds to wait for the bridge to subscribe and to acknowledge "
+                             f"(default {SEND_WAIT_S:g}); exit 1 if it does not")
 
 
 def _add_bridge(sub: argparse._SubParsersAction) -> None:
@@ -216,28 +227,43 @@ def _silence(text: str, n: int) -> tuple[int | None, float, float]:
     return index, start, end
 
 
-def _publish_once(topic: str, make: str, value: object, domain: int | None) -> int:
-    from skysim.ros2.dds import DdsNode
+def _publish_once(topic: str, make: str, value: object, domain: int | None,
+                  wait_s: float = SEND_WAIT_S) -> int:
+    """Publish one message once a subscriber matched, and wait until it acknowledged it.
+    A message nobody received is an error, never a silent exit 0: with 1000 drones on the
+    domain, discovery alone can take seconds."""
+    from cyclonedds.util import duration
+
+    from skysim.ros2.dds import DdsNode, domain_id
 
     node = DdsNode(domain)
-    writer = node.writer(topic, getattr(node.types, make))
-    give_up = time.monotonic() + 5.0
-    while not writer.get_matched_subscriptions() and time.monotonic() < give_up:
-        time.sleep(0.05)
-    writer.write(getattr(node.types, make)(value))
-    time.sleep(0.2)  # let reliable delivery finish before the participant goes
-    node.close()
+    try:
+        writer = node.writer(topic, getattr(node.types, make))
+        give_up = time.monotonic() + wait_s
+        while not writer.get_matched_subscriptions():
+            if time.monotonic() >= give_up:
+                raise BackendUnavailable(f"nobody subscribes to {topic} on DDS domain "
+                                         f"{domain_id(domain)} after {wait_s:g} s: is the "
+                                         "bridge running there? (--domain, ROS_DOMAIN_ID)")
+            time.sleep(0.05)
+        writer.write(getattr(node.types, make)(value))
+        left = max(give_up - time.monotonic(), 1.0)
+        if not writer.wait_for_acks(duration(seconds=left)):
+            raise BackendUnavailable(f"the subscriber on {topic} did not acknowledge the "
+                                     f"message within {left:.1f} s")
+    finally:
+        node.close()
     return 0
 
 
 def handle_send(args: argparse.Namespace) -> int:
     from skysim.ros2.names import COMMAND_TOPIC
 
-    return _publish_once(COMMAND_TOPIC, "String_", args.text, args.domain)
+    return _publish_once(COMMAND_TOPIC, "String_", args.text, args.domain, args.wait)
 
 
 def handle_use_apf(args: argparse.Namespace) -> int:
     from skysim.ros2.names import USE_APF_TOPIC
 
-    return _publish_once(USE_APF_TOPIC, "Bool_", args.value == "on", args.domain)
+    return _publish_once(USE_APF_TOPIC, "Bool_", args.value == "on", args.domain, args.wait)
 
