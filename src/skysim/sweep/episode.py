@@ -20,7 +20,7 @@ import numpy as np
 from skysim.sweep.spec import Episode
 
 TIMING_FIELDS = ("wall_s", "planner_latency_s", "planner_latencies_s", "filter_ms.*",
-                 "segments.*.latency_s", "show_flight.*_s")
+                 "segments.*.latency_s")
 """Columns (fnmatch patterns) measured on the wall clock: they differ from run to run and
 are left out when rows are compared (`identity`). Everything else is deterministic."""
 STATUSES = ("converged", "not_converged", "rejected", "failed", "error")
@@ -38,7 +38,7 @@ def run_episode(episode: Episode, report_dir: str | None = None) -> dict[str, An
     row: dict[str, Any] = {"episode": episode.index, "key": episode.key, **episode.axes}
     try:
         metrics, arrived = _fly(episode, report_dir)
-        status, error = episode_status(metrics.get("outcomes", []))
+        status, error = episode_status(metrics)
         row.update(status=status, error=error,
                    arrived_fraction=arrived if status in STATUSES[:2] else None)
         for column, value in flatten(metrics).items():
@@ -49,13 +49,17 @@ def run_episode(episode: Episode, report_dir: str | None = None) -> dict[str, An
     return row
 
 
-def episode_status(outcomes: list[dict[str, Any]]) -> tuple[str, str]:
+def episode_status(metrics: dict[str, Any]) -> tuple[str, str]:
     """(status, error) from metrics.json's ``outcomes``: the first command not flown
-    decides (rejected or failed, with its reason), else converged or not_converged."""
+    decides (rejected or failed, with its reason), else converged or not_converged (a
+    show's flight has no outcomes: its ``converged`` decides)."""
+    outcomes = metrics.get("outcomes") or []
+    if not outcomes:
+        return ("converged" if metrics.get("converged") else "not_converged"), ""
     for outcome in outcomes:
         if outcome["outcome"] in ("rejected", "failed"):
             return outcome["outcome"], " ".join(str(outcome["reason"]).split())
-    if outcomes and all(outcome["outcome"] == "converged" for outcome in outcomes):
+    if all(outcome["outcome"] == "converged" for outcome in outcomes):
         return "converged", ""
     reasons = [o["reason"] for o in outcomes if o["outcome"] != "converged" and o["reason"]]
     return "not_converged", " ".join(str(reasons[0]).split()) if reasons else ""

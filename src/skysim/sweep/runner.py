@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from skysim.errors import InvalidInput
+from skysim.errors import BackendUnavailable, InvalidInput
 from skysim.sweep.progress import ProgressBar
 from skysim.sweep.results import JOURNAL, Journal, results_rows, write_csv, write_parquet
 from skysim.sweep.spec import Episode, SweepSpec
@@ -50,6 +50,7 @@ def run_sweep(spec: SweepSpec, out: str | Path, *, workers: int | None = None,
     out = Path(out)
     if workers is not None and workers < 1:
         raise InvalidInput(f"workers must be at least 1, got {workers}")
+    _require_pyarrow()
     episodes = spec.episodes()
     journal = _open_journal(out, resume)
     write_spec(spec, out)
@@ -77,11 +78,8 @@ def write_results(spec: SweepSpec, out: Path, *, plots: bool = True, ran: int = 
     episodes = spec.episodes()
     rows = results_rows(Journal(out / JOURNAL).rows(), [e.key for e in episodes])
     axes = list(episodes[0].axes) if episodes else []
-    files = [write_csv(rows, out / "results.csv", axes)]
-    try:
-        files.append(write_parquet(rows, out / "results.parquet", axes))
-    except ImportError:
-        pass  # pyarrow is the sweep extra; the CSV holds the same rows
+    files = [write_csv(rows, out / "results.csv", axes),
+             write_parquet(rows, out / "results.parquet", axes)]
     files += write_summary(out, spec.name, rows, plots=plots)
     return SweepResult(rows, ran, skipped, files)
 
@@ -104,6 +102,15 @@ def _rows(pending: list[Episode], workers: int | None, ray_address: str | None,
     from skysim.sweep.pool import pool_rows
 
     return pool_rows(pending, workers or default_workers(), report_dir)
+
+
+def _require_pyarrow() -> None:
+    """results.parquet needs pyarrow: say so before flying anything."""
+    import importlib.util
+
+    if importlib.util.find_spec("pyarrow") is None:
+        raise BackendUnavailable("skysim sweep writes results.parquet with pyarrow: "
+                                 "pip install 'skysim[sweep]'")
 
 
 def _open_journal(out: Path, resume: bool) -> Journal:

@@ -114,10 +114,12 @@ def sweep_from_dict(data: dict[str, Any], default_name: str = "sweep",
                 "planners": [base.planner.name], "seeds": [base.seed]}
     axes = {}
     for axis in AXES:
-        values = _values(axis, data[axis]) if axis in data else defaults.get(axis)
-        if values is None:
+        if axis in data:
+            axes[axis] = [_check(axis, value) for value in _values(axis, data[axis])]
+        elif axis in defaults:
+            axes[axis] = defaults[axis]
+        else:
             raise InvalidInput('needs commands = ["...", ...]')
-        axes[axis] = [_check(axis, value) for value in values]
     _check_names(axes)
     overrides = _overrides(data.get("overrides", {}), config_data)
     files = {c: _command_file(c, base_dir) for c in axes["commands"] if c.endswith(".toml")}

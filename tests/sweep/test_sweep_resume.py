@@ -1,0 +1,100 @@
+"""A sweep killed with SIGKILL resumes where it stopped: every episode exactly once, the
+ones journaled before the kill not flown again, a line torn by the kill ignored."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from sweep_support import CIRCLE, SWAP, write_sweep
+
+from skysim.sweep import load_sweep, run_sweep
+from skysim.sweep.results import JOURNAL, Journal
+
+TWELVE = f"""
+commands = ["{SWAP}", "{CIRCLE}"]
+drones = [6]
+filters = ["cbf", "apf"]
+seeds = [0, 1, 2]
+[config]
+sim = {{ spawn_jitter_m = 0.1 }}
+"""
+
+
+def journal_keys(out: Path) -> list[str]:
+    """The keys of the complete journal lines, in order."""
+    return [row["key"] for row in Journal(out / JOURNAL).rows()]
+
+
+def start_and_kill(sweep: Path, out: Path, after: int) -> tuple[list[str], list[int]]:
+    """Run the sweep as `skysim sweep` on one worker and SIGKILL it once ``after``
+    episodes are journaled; the keys journaled by then and the processes it had started."""
+    command = [sys.executable, "-m", "skysim", "sweep", str(sweep), "--out", str(out),
+               "--workers", "1", "--quiet"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    try:
+        while time.monotonic() < deadline and process.poll() is None:
+            if (out / JOURNAL).exists() and len(journal_keys(out)) >= after:
+                break
+            time.sleep(0.05)
+        assert process.poll() is None, process.stderr.read().decode()
+        workers = children(process.pid)
+        os.kill(process.pid, signal.SIGKILL)
+    finally:
+        process.wait(timeout=30)
+    assert process.returncode == -signal.SIGKILL
+    return journal_keys(out), workers
+
+
+def test_resume_after_sigkill(tmp_path):
+    sweep = write_sweep(tmp_path, TWELVE)
+    out = tmp_path / "out"
+    spec = load_sweep(sweep)
+    every = [episode.key for episode in spec.episodes()]
+    before, workers = start_and_kill(sweep, out, after=3)
+    assert 3 <= len(before) < len(every)
+    assert workers  # the pool worker (and multiprocessing's resource tracker)
+    deadline = time.monotonic() + 10
+    while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(alive(pid) for pid in workers), "a worker outlived its killed driver"
+    assert not (out / "results.csv").exists()
+    with (out / JOURNAL).open("a", encoding="utf-8") as journal:
+        journal.write('{"episode": 7, "key": "torn by the kill", "sta')  # no newline
+    result = run_sweep(spec, out, workers=2, resume=True, progress=False)
+    assert result.skipped == len(before) and result.ran == len(every) - len(before)
+    after = journal_keys(out)
+    assert after[:len(before)] == before
+    assert sorted(after) == sorted(every)  # each episode exactly once
+    assert [row["key"] for row in result.rows] == every
+    assert all(row["status"] == "converged" for row in result.rows)
+    csv_lines = (out / "results.csv").read_text(encoding="utf-8").splitlines()
+    assert len(csv_lines) == 1 + len(every)
+
+
+def children(pid: int) -> list[int]:
+    """The live processes whose parent is ``pid``."""
+    found = []
+    for name in filter(str.isdigit, os.listdir("/proc")):
+        fields = _stat(int(name))
+        if fields and int(fields[1]) == pid and fields[0] != "Z":
+            found.append(int(name))
+    return found
+
+
+def alive(pid: int) -> bool:
+    """True while ``pid`` runs (a zombie is not running)."""
+    fields = _stat(pid)
+    return bool(fields) and fields[0] != "Z"
+
+
+def _stat(pid: int) -> list[str]:
+    """/proc/PID/stat after the command name: state, ppid, ...; [] if gone."""
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    except OSError:
+        return []
+
