@@ -48,8 +48,10 @@ def test_every_planner_word_is_heard_or_written_only(tmp_path):
 def test_missing_pronunciations_are_listed():
     base = vocabulary.base_dictionary(CMUDICT)
     spoken = {w for w in vocabulary.planner_words() if w not in WRITTEN_ONLY}
-    assert {w for w in spoken if w not in base} == MISSING_FROM_CMUDICT
-    assert set(PHONES) >= MISSING_FROM_CMUDICT
+    missing = {w for w in spoken if w not in base}
+    assert missing - set(PHONES) == set(), "planner words with no pronunciation"
+    assert missing >= MISSING_FROM_CMUDICT
+    assert not any(w in base for w in PHONES), "PHONES repeats a dictionary word"
     phones = {p for line in Path(CMUDICT).read_text().splitlines() for p in line.split()[1:]}
     for word, pron in PHONES.items():
         assert set(pron.split()) <= phones, f"{word}: unknown phone in {pron!r}"

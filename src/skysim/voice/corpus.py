@@ -67,9 +67,20 @@ _PHRASES = ("take off", "land", "return home", "go home", "hold position", "stop
             "where are you", "cancel that")
 
 
+_NOT_NOW = ("do not ", "don't ", "never ", "please do not ", "can you ", "could you ",
+            "wait then ", "if you can ", "do not ", "don't ")
+"""Negations, questions and conditions: the planner refuses them, so the recogniser must
+not drop them ("do not land" heard as "land" would fly); one composed sentence in five
+starts with one."""
+
+
 def _compose(rng: random.Random, count: int) -> list[str]:
     out = []
     for _ in range(count):
+        lead = rng.choice(_NOT_NOW) if rng.random() < 0.2 else ""
+        if rng.random() < 0.15:
+            out.append(lead + rng.choice(_PHRASES))
+            continue
         if rng.random() < 0.7:
             parts = [rng.choice(_LEADS), rng.choice(_VERBS), " a ", rng.choice(_SHAPES),
                      rng.choice(_SIZES), rng.choice(_HEIGHTS), rng.choice(_PLACES)]
@@ -79,7 +90,7 @@ def _compose(rng: random.Random, count: int) -> list[str]:
                 n="{n}", d=rng.choice(_DIRECTIONS))
         while "{n}" in text:
             text = text.replace("{n}", rng.choice(_NUMBERS), 1)
-        out.append(" ".join(text.replace(" a eight", " an eight")
+        out.append(" ".join((lead + text).replace(" a eight", " an eight")
                             .replace(" a eleven", " an eleven").split()))
     return out
 

@@ -21,6 +21,9 @@ from skysim.voice.language_model import build_arpa
 from skysim.voice.vocabulary import base_dictionary, dictionary_text, spoken_words
 from skysim.voice.wav import SAMPLE_RATE, resample
 
+PAD_S = 0.3
+"""Background added before and after the audio, s: speech that starts at the first sample
+loses its first words ("do not land" was heard as "land" with confidence 1.0)."""
 FRAME = 320
 """20 ms at 16 kHz, samples."""
 NOISE_FLOOR_DB = 25.0
@@ -73,7 +76,8 @@ class SphinxTranscriber:
 
     def transcribe(self, audio: np.ndarray, rate: int) -> Transcript:
         """audio: (S,) float32 mono in [-1, 1] at ``rate`` Hz -> words and confidence."""
-        pcm = (np.clip(condition(resample(audio, rate)), -1.0, 1.0) * 32767.0).astype("<i2")
+        pcm = (np.clip(padded(condition(resample(audio, rate))), -1.0, 1.0) * 32767.0)
+        pcm = pcm.astype("<i2")
         pcm = pcm.tobytes()
         with self._lock:
             decoder = self._decoder
@@ -96,17 +100,35 @@ def condition(audio: np.ndarray, floor_db: float | None = None) -> np.ndarray:
     the quietest 10 % of frames. Audio already that noisy is returned unchanged.
     """
     floor_db = NOISE_FLOOR_DB if floor_db is None else floor_db
-    frames = audio[: audio.size // FRAME * FRAME].reshape(-1, FRAME).astype(np.float64)
-    if floor_db is None or len(frames) < 10:
+    power = _frame_powers(audio)
+    if floor_db is None or len(power) < 10:
         return audio
-    power = np.sort(np.mean(frames ** 2, axis=1))
     speech = float(np.mean(power[int(0.7 * len(power)):]))
-    existing = float(np.mean(power[: max(1, len(power) // 10)]))
-    missing = speech / 10 ** (floor_db / 10) - existing
+    missing = speech / 10 ** (floor_db / 10) - _floor(power)
     if missing <= 0:
         return audio
     noise = np.random.default_rng(0).normal(0.0, np.sqrt(missing), audio.shape)
     return (audio + noise).astype(np.float32)
+
+
+def padded(audio: np.ndarray, seconds: float = PAD_S) -> np.ndarray:
+    """audio: (S,) float32 at 16 kHz with ``seconds`` of seeded noise at its own floor's
+    power (its quietest 10 % of 20 ms frames) before and after it."""
+    n = int(seconds * SAMPLE_RATE)
+    power = _frame_powers(audio)
+    sigma = np.sqrt(_floor(power)) if len(power) else 0.0
+    pad = np.random.default_rng(1).normal(0.0, sigma, (2, n)).astype(np.float32)
+    return np.concatenate([pad[0], audio, pad[1]])
+
+
+def _frame_powers(audio: np.ndarray) -> np.ndarray:
+    """Mean power of each whole 20 ms frame, sorted ascending."""
+    frames = audio[: audio.size // FRAME * FRAME].reshape(-1, FRAME).astype(np.float64)
+    return np.sort(np.mean(frames ** 2, axis=1))
+
+
+def _floor(power: np.ndarray) -> float:
+    return float(np.mean(power[: max(1, len(power) // 10)]))
 
 
 def confidence(posteriors: list[float]) -> float:
