@@ -34,7 +34,7 @@ EXAMPLES = """examples:
   skysim ros2 bridge --drones 3 --cmd-vel-frame body --out runs/dds
 
 config: --config FILE.toml, sections [planner] [llm] [apf] [geofence] [sim] [cbf]
-  [quadrotor] [ros2] (cmd_vel_frame, odom_twist_frame, odom_stale_s); see docs/config.md
+  [quadrotor] [ros2] (cmd_vel_frame, odom_twist_frame, odom_stale_s) [voice]; see docs/config.md
 """
 
 
