@@ -21,6 +21,7 @@ import numpy as np
 from skysim.assignment import assigned_goals
 from skysim.backends.base import BACKENDS, Backend
 from skysim.config import Config
+from skysim.control.tracking import fly_motion, motion_for
 from skysim.control.worker import submit_plan
 from skysim.errors import InvalidInput, PlanRejected, SkySimError
 from skysim.guard import check_goals
@@ -154,11 +155,14 @@ class Session:
             self.tick()
 
     def command(self, text: str, max_time_s: float | None = None) -> CommandOutcome:
-        """Plan ``text``, guard and assign it, fly it until converged, stalled or timed out."""
+        """Plan ``text``, guard and assign it, fly it until converged, stalled or timed out;
+        a moving formation (`skysim.control.tracking`) first flies its motion from the
+        formation held now, then settles on where the motion ends."""
         start = self.time_s
         self.emit("command", text, command=text)
         try:
             plan, goals = self._await_plan(text)
+            motion = motion_for(self, plan)  # a moving formation: None for a static plan
         except SkySimError as error:
             kind = "plan_rejected" if isinstance(error, PlanRejected) else "plan_failed"
             outcome = "rejected" if kind == "plan_rejected" else "failed"
@@ -167,10 +171,13 @@ class Session:
             self.tick()  # the hold is recorded, so the log shows the refusal
             return self._finish(CommandOutcome(text, outcome, plan, str(error), start,
                                                self.time_s))
-        self.goals = goals
+        base, self.goals = self.goals, goals
         self.emit("plan_applied", f"{plan.planner}: {text}", command=text,
                   planner=plan.planner, latency_s=plan.latency_s,
                   notes=list(plan.notes), warnings=list(plan.warnings))
+        if motion is not None and not fly_motion(self, motion, base):
+            return self._finish(CommandOutcome(text, "superseded", plan, "superseded by a "
+                                               "newer command", start, self.time_s))
         limit = self.config.sim.max_time_s if max_time_s is None else max_time_s
         return self._finish(self._fly(text, plan, start, limit))
 

@@ -96,7 +96,7 @@ def resolve_motion(request: MotionRequest, positions: np.ndarray, ctx: PlanConte
     else:
         motion = _periodic(request, notes)
     motion = _fit_speed(base, motion, _said_speed(request), ctx, notes)
-    _check_path(base, motion, ctx)
+    check_path(base, motion, ctx)
     return motion, notes, []
 
 
@@ -209,7 +209,7 @@ def _speed_words(motion: Motion, factor: float) -> str:
     return f"at least {motion.period_s / factor:.3g} s per cycle fits"
 
 
-def _check_path(base: np.ndarray, motion: Motion, ctx: PlanContext) -> None:
+def check_path(base: np.ndarray, motion: Motion, ctx: PlanContext) -> None:
     """Refuse a motion that leaves the fence or brings neighbours closer than r_min."""
     if motion.kind == "hold":
         return

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from skysim.control.session import Session
+from skysim.control.tracking import lead_goals
 from skysim.planners.offline import OfflinePlanner
 from skysim.run import RunRecorder, run_settings
 from skysim.scenario import Step
@@ -92,12 +93,6 @@ class Flight:
     metrics: dict[str, Any]
     recording: Recording
     files: list[Path]
-
-
-def lead_goals(reference: np.ndarray, dt: float, kp: float) -> np.ndarray:
-    """reference: (K + 1, N, 3) m at ticks k..k+K. Returns (K, N, 3) m goals whose
-    attraction Kp (g - p_ref) is the reference's velocity over each tick."""
-    return reference[:-1] + (reference[1:] - reference[:-1]) / (dt * kp)
 
 
 def fly_show(plan: ShowPlan, out_dir: str | Path | None = None, *,

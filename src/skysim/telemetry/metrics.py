@@ -43,6 +43,7 @@ from skysim.telemetry.series import (
     speed_series,
     within_tolerance,
 )
+from skysim.telemetry.tracking import MOTION_EVENT, tracking_summary
 from skysim.types import Event, SwarmState
 
 __all__ = ["CHUNK_DRONE_TICKS", "LANDED_HEIGHT_M", "PLAN_EVENTS", "MetricsAccumulator",
@@ -80,7 +81,8 @@ def compute_metrics(recording: Recording, sim: SimParams | None = None,
     whole run); convergence_time_s (of the last "plan_applied" segment, from its event;
     else of the last segment; with no plan events, of the whole run from its first tick;
     None if not converged); limits (the r_min_m, v_max_mps, collision_distance_m and
-    goal_tolerance_m these were judged against).
+    goal_tolerance_m these were judged against); tracking_error_m {mean, p99, max, ...} of
+    the moving formations flown (`skysim.telemetry.tracking`; None without any).
     """
     if recording.ticks == 0:
         raise InvalidInput("cannot compute metrics of an empty recording (no ticks)")
@@ -165,6 +167,7 @@ class MetricsAccumulator:
             "planner_latency_s": latencies[-1] if latencies else None,
             "planner_latencies_s": latencies,
             "segments": segments,
+            "tracking_error_m": tracking_summary(self._events),
             "limits": {"r_min_m": apf.r_min, "v_max_mps": apf.v_max,
                        "collision_distance_m": sim.collision_distance_m,
                        "goal_tolerance_m": sim.goal_tolerance_m},
@@ -177,7 +180,8 @@ class MetricsAccumulator:
             self._take(chunk.recording())
 
     def _take(self, recording: Recording) -> None:
-        self._events.extend(e for e in recording.events if e.kind in PLAN_EVENTS)
+        self._events.extend(e for e in recording.events
+                            if e.kind in PLAN_EVENTS or e.kind == MOTION_EVENT)
         if recording.ticks == 0:
             return
         if self._n is None:
