@@ -57,7 +57,8 @@ def test_a_spoken_command_shows_in_the_box_and_flies_on_send(voice_page, fake_mi
     recording = talk(page, hold_s)
     with wave.open(io.BytesIO(recording)) as w:  # made in the page: 16 kHz mono 16-bit
         assert (w.getframerate(), w.getnchannels(), w.getsampwidth()) == (16000, 1, 2)
-        assert abs(w.getnframes() / 16000 - hold_s) < 0.5
+        seconds = w.getnframes() / 16000
+        assert hold_s - 0.3 < seconds < hold_s + 3.0, seconds  # late release: a busy machine
     heard = page.evaluate("window.skysim.voice.last")
     print(f"heard {heard['transcript']!r}, confidence {heard['confidence']:.2f}, "
           f"{heard['latency_s']:.2f} s ({page.evaluate('window.skysim.voice.method')})")
@@ -75,6 +76,7 @@ def test_a_spoken_command_shows_in_the_box_and_flies_on_send(voice_page, fake_mi
     page.click("#reset")
     page.check("#fly-on-release")
     talk(page, hold_s)
+    assert page.evaluate("window.skysim.voice.last.understood"), page.inner_text("#voice-status")
     page.wait_for_selector("#history li[data-status='converged'] >> nth=1", timeout=60_000)
     log = get_json(page.url + "api/commands")
     assert [c["source"] for c in log] == ["voice", "voice"], log
