@@ -15,6 +15,7 @@ rmw_cyclonedds_cpp speaks) aligns a field to its own size; XCDR2's plain encodin
 
 from __future__ import annotations
 
+import contextlib
 import struct
 from collections.abc import Sequence
 
@@ -49,40 +50,62 @@ def decode_odometry(data: bytes) -> tuple[tuple[float, ...], tuple[float, ...],
 def decode_odometries(samples: Sequence[bytes]) -> tuple[np.ndarray, np.ndarray, np.ndarray,
                                                          np.ndarray]:
     """M Odometry samples at once -> (positions (M, 3) m, orientations (M, 4) (x, y, z, w),
-    twist linear (M, 3) m/s, ok (M,) bool): samples of one layout are read as one numpy
-    block; a malformed one is not ok (its rows NaN)."""
-    m = len(samples)
-    numbers = np.full((m, 10), np.nan)
-    ok = np.zeros(m, dtype=bool)
-    groups: dict[tuple[int, str, int], list[int]] = {}
+    twist linear (M, 3) m/s, ok (M,) bool); a malformed one is not ok (its rows NaN).
+
+    Samples of one length, encapsulation and frame_id length are one numpy block; within
+    it, those with one child_frame_id length share one layout, found by parsing one of
+    them (a swarm's names take a handful of lengths)."""
+    numbers = np.full((len(samples), 10), np.nan)
+    alike: dict[tuple[int, bytes, bytes], list[int]] = {}
     for k, data in enumerate(samples):
+        alike.setdefault((len(data), data[:4], data[12:16]), []).append(k)
+    for (length, _, _), rows in alike.items():
+        first = samples[rows[0]]
         try:
-            order, at = odometry_layout(data)
+            order, _, child = _odometry_layout(first)
         except MalformedSample:
+            for k in rows:  # a short or odd sample: each on its own
+                with contextlib.suppress(MalformedSample):
+                    numbers[k] = _numbers(np.frombuffer(samples[k], np.uint8)[None, :],
+                                          *_odometry_layout(samples[k])[:2])
             continue
-        groups.setdefault((len(data), order, at), []).append(k)
-    for (length, order, at), rows in groups.items():
         block = np.frombuffer(b"".join([samples[k] for k in rows]), np.uint8)
         block = block.reshape(len(rows), length)
-        numbers[rows, :7] = block[:, at: at + 56].copy().view(order + "f8")
-        numbers[rows, 7:] = block[:, at + _TWIST * 8: at + (_TWIST + 3) * 8].copy().view(
-            order + "f8")
-        ok[rows] = True
+        child_lengths = block[:, child: child + 4].copy().view(order + "u4")[:, 0]
+        for value in np.unique(child_lengths).tolist():
+            which = child_lengths == value
+            with contextlib.suppress(MalformedSample):
+                _, at, _ = _odometry_layout(samples[rows[int(np.argmax(which))]])
+                numbers[np.asarray(rows)[which]] = _numbers(block[which], order, at)
+    ok = ~np.isnan(numbers).all(axis=1)
     return numbers[:, :3], numbers[:, 3:7], numbers[:, 7:], ok
+
+
+def _numbers(block: np.ndarray, order: str, at: int) -> np.ndarray:
+    """(M, 10) float64: pose (7) and twist linear (3) of samples block (M, L) uint8."""
+    pose = block[:, at: at + 56].copy().view(order + "f8")
+    linear = block[:, at + _TWIST * 8: at + (_TWIST + 3) * 8].copy().view(order + "f8")
+    return np.hstack([pose, linear])
 
 
 def odometry_layout(data: bytes) -> tuple[str, int]:
     """(struct byte order, offset of pose.pose.position.x) of an Odometry sample, after
     checking it holds the whole message."""
+    order, at, _ = _odometry_layout(data)
+    return order, at
+
+
+def _odometry_layout(data: bytes) -> tuple[str, int, int]:
+    """`odometry_layout`, and the offset of child_frame_id's length."""
     order, cap = _encoding(data)
     try:
-        at = _past_string(data, _BODY + 8, order, cap)  # header: stamp, then frame_id
-        at = _aligned(_past_string(data, at, order, cap), 8, cap)  # child_frame_id
+        child = _aligned(_past_string(data, _BODY + 8, order, cap), 4, cap)  # past frame_id
+        at = _aligned(_past_string(data, child, order, cap), 8, cap)
     except struct.error as error:
         raise MalformedSample(f"truncated Odometry ({len(data)} bytes): {error}") from None
     if len(data) < at + _ODOMETRY_NUMBERS * 8:
         raise MalformedSample(f"truncated Odometry ({len(data)} bytes)")
-    return order, at
+    return order, at, child
 
 
 def decode_twist_linear(data: bytes) -> tuple[float, float, float]:
