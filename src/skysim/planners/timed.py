@@ -204,9 +204,10 @@ def _slowed(motion: Motion, factor: float) -> Motion:
 
 
 def _speed_words(motion: Motion, factor: float) -> str:
+    """The rate (rounded down to 0.1 deg/s) or period (up to 0.1 s) that fits."""
     if motion.kind in ("spin", "orbit"):
-        return f"at most {abs(motion.rate_deg_s) * factor:.3g} deg/s fits"
-    return f"at least {motion.period_s / factor:.3g} s per cycle fits"
+        return f"at most {math.floor(abs(motion.rate_deg_s) * factor * 10) / 10:g} deg/s fits"
+    return f"at least {math.ceil(motion.period_s / factor * 10) / 10:g} s per cycle fits"
 
 
 def check_path(base: np.ndarray, motion: Motion, ctx: PlanContext) -> None:
