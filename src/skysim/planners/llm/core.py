@@ -22,7 +22,7 @@ from skysim.guard import check_goals
 from skysim.llm_params import LlmParams
 from skysim.planners.base import PlanContext
 from skysim.planners.llm.parsing import AnswerInvalid, parse_coordinates, parse_program
-from skysim.planners.llm.program import compile_program
+from skysim.planners.llm.program import compile_program, program_spec
 from skysim.planners.llm.prompt import Message, build_messages, correction_message
 from skysim.planners.readback import read_back
 from skysim.types import Plan, SwarmState
@@ -149,10 +149,10 @@ class LlmPlanner:
         else:
             program = parse_program(text)
             goals, ordered, notes, warnings = compile_program(program, state, ctx)
-            spec = {"kind": "program", "program": program}
+            spec = program_spec(program, state, ctx)
         landing = spec.get("program", {}).get("action") == "land"
         goals = check_goals(goals, state.n, ctx.geofence, landing=landing)
-        said = read_back(spec.get("program", spec), goals)
+        said = read_back(spec if spec["kind"] == "motion" else spec.get("program", spec), goals)
         return Plan(command=command, planner=self.name, goals=np.asarray(goals),
                     ordered=ordered, latency_s=time.perf_counter() - began,
                     notes=(said, f"{self.backend.model} ({self.mode} mode)", *notes),

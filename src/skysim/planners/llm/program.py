@@ -1,6 +1,6 @@
 """Formation programs: the LLM's short JSON answer, compiled by the offline geometry.
 
-A program is one of three JSON objects (``PROGRAM_SCHEMA``), whose length does not grow
+A program is one of four JSON objects (``PROGRAM_SCHEMA``), whose length does not grow
 with N:
 
 - ``{"kind": "shape", "shape": "circle", "params": {"radius": 2}, "altitude": 1.5,
@@ -8,6 +8,10 @@ with N:
   formation from ``skysim.formations.build_formation`` (unordered slots);
 - ``{"kind": "transform", "action": "move", "offset": [dx, dy, dz], ...}``: a relative
   command on the current formation (``RelativeSpec``; drone order kept);
+- ``{"kind": "motion", "motion": "spin", "rate_deg_s": 12, "duration_s": 15, "point":
+  [x, y], "clockwise": false, ...}``: a moving formation of the current one
+  (``skysim.planners.timed``: spin, orbit, breathe, wave, hold; checked against v_max and
+  the fence along its whole path);
 - ``{"kind": "points", "points": [[x, y, z], ...]}``: explicit slots, exactly N.
 
 Compiling reuses the offline planner's shape and relative paths, so an LLM plan gets the
@@ -25,10 +29,12 @@ import numpy as np
 
 from skysim.errors import PlanRejected
 from skysim.formations import SHAPE_ALIASES, SHAPES, FormationSpec
+from skysim.formations.motion import MOTIONS
 from skysim.planners.base import PlanContext
 from skysim.planners.llm.parsing import AnswerInvalid
 from skysim.planners.offline.planner import _relative_goals, _shape_goals
 from skysim.planners.offline.relative import RelativeSpec
+from skysim.planners.timed import MotionRequest, motion_goals
 from skysim.types import SwarmState
 
 ACTIONS = ("move", "move_to", "altitude", "rotate", "scale", "swap", "converge", "hold",
@@ -50,6 +56,10 @@ def shape_params() -> list[str]:
 
 _NUMBER = {"type": "number"}
 _VECTOR = {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 3}
+_POSITIVE = {"type": "number", "exclusiveMinimum": 0}
+MOTION_NUMBERS = ("rate_deg_s", "duration_s", "period_s", "turns", "angle_deg",
+                  "amplitude_m")
+"""A motion program's numbers (all > 0; the sense is ``clockwise``), as `MotionRequest`."""
 
 PROGRAM_SCHEMA: dict[str, Any] = {
     "anyOf": [
@@ -67,6 +77,12 @@ PROGRAM_SCHEMA: dict[str, Any] = {
              "kind": {"const": "transform"}, "action": {"enum": list(ACTIONS)},
              "offset": _VECTOR, "point": _VECTOR, "altitude": _NUMBER,
              "angle_deg": _NUMBER, "factor": _NUMBER, "axis": {"enum": ["x", "y", "xy"]}}},
+        {"type": "object", "additionalProperties": False, "required": ["kind", "motion"],
+         "properties": {
+             "kind": {"const": "motion"}, "motion": {"enum": list(MOTIONS)},
+             **{key: _POSITIVE for key in MOTION_NUMBERS},
+             "point": {"type": "array", "items": _NUMBER, "minItems": 2, "maxItems": 3},
+             "clockwise": {"type": "boolean"}}},
         {"type": "object", "additionalProperties": False, "required": ["kind", "points"],
          "properties": {
              "kind": {"const": "points"},
@@ -83,7 +99,7 @@ def decoding_schema() -> dict[str, Any]:
     a cube a radius; and no 10,000 bound on points (llama.cpp would unroll it). Every
     program it admits is also valid under ``PROGRAM_SCHEMA``."""
     general = copy.deepcopy(PROGRAM_SCHEMA["anyOf"])
-    shape, transform, points = general
+    shape, transform, motion, points = general
     del points["properties"]["points"]["maxItems"]
     branches = []
     for name, generator in SHAPES.items():
@@ -93,18 +109,18 @@ def decoding_schema() -> dict[str, Any]:
         branch["properties"]["shape"] = {"const": name}
         branch["properties"]["params"]["properties"] = {k: _NUMBER for k in keys}
         branches.append(branch)
-    return {"anyOf": [*branches, transform, points]}
+    return {"anyOf": [*branches, transform, motion, points]}
 
 
 def validate_program(program: dict[str, Any]) -> dict[str, Any]:
     """``program`` if it matches ``PROGRAM_SCHEMA`` (jsonschema), else `AnswerInvalid`."""
     import jsonschema
 
-    branches = {"shape": 0, "transform": 1, "points": 2}
+    branches = {"shape": 0, "transform": 1, "motion": 2, "points": 3}
     kind = program.get("kind")
     if kind not in branches:
-        raise AnswerInvalid(f"invalid formation program: kind must be 'shape', 'transform' "
-                            f"or 'points', got {str(kind)[:30]!r}")
+        raise AnswerInvalid(f"invalid formation program: kind must be 'shape', 'transform', "
+                            f"'motion' or 'points', got {str(kind)[:30]!r}")
     schema = PROGRAM_SCHEMA["anyOf"][branches[kind]]
     errors = sorted(jsonschema.Draft202012Validator(schema).iter_errors(program),
                     key=lambda e: list(map(str, e.path)))
@@ -137,10 +153,31 @@ def compile_program(program: dict[str, Any], state: SwarmState, ctx: PlanContext
     if kind == "transform":
         goals, notes, warnings = _relative_goals(_relative_spec(program), state, ctx)
         return goals, True, notes, warnings
+    if kind == "motion":
+        goals, notes, warnings, _ = motion_goals(motion_request(program), state, ctx)
+        return goals, True, notes, warnings
     points = np.asarray(program["points"], dtype=np.float64)
     if len(points) != state.n:
         raise AnswerInvalid(f"the program gives {len(points)} points for {state.n} drones")
     return points, False, [], []
+
+
+def motion_request(program: dict[str, Any]) -> MotionRequest:
+    """The `MotionRequest` of a validated motion program (resolved like an offline one)."""
+    point = program.get("point")
+    numbers = {key: float(program[key]) for key in MOTION_NUMBERS if key in program}
+    return MotionRequest(program["motion"], **numbers,
+                         pivot=None if point is None else (float(point[0]), float(point[1])),
+                         clockwise=bool(program.get("clockwise", False)))
+
+
+def program_spec(program: dict[str, Any], state: SwarmState, ctx: PlanContext
+                 ) -> dict[str, Any]:
+    """A plan's spec for a compiled program: {"kind": "program", "program": ...}, or for a
+    motion the resolved motion ({"kind": "motion", ...}, what the session flies) with it."""
+    if program["kind"] != "motion":
+        return {"kind": "program", "program": program}
+    return {**motion_goals(motion_request(program), state, ctx)[3], "program": program}
 
 
 def _formation_spec(program: dict[str, Any]) -> FormationSpec:

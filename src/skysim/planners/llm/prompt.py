@@ -50,7 +50,11 @@ def system_instruction(n: int, geofence: Geofence, mode: str) -> str:
             "formation: {\"kind\": \"transform\", \"action\": move|move_to|altitude|rotate|"
             "scale|swap|converge|hold|land|takeoff|home|mirror, \"offset\": [dx, dy, dz], "
             "\"point\": [x, y, z], "
-            "\"altitude\": metres, \"angle_deg\": degrees, \"factor\": number}; or "
+            "\"altitude\": metres, \"angle_deg\": degrees, \"factor\": number}; or a "
+            "moving formation (the current one, for a time): {\"kind\": \"motion\", "
+            "\"motion\": spin|orbit|breathe|wave|hold, \"rate_deg_s\", \"duration_s\", "
+            "\"period_s\", \"turns\", \"angle_deg\", \"amplitude_m\", \"point\": [x, y], "
+            "\"clockwise\": true|false}; or "
             "{\"kind\": \"points\", \"points\": [[x, y, z], ...]} with exactly "
             f"{n} points. Leave out what the command does not say. {frame}\n{examples}")
 
