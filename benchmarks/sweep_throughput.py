@@ -1,0 +1,115 @@
+"""Sweep throughput: episodes per minute on 1 and 2 pool workers and on a local Ray
+instance, and each one's per-episode overhead; prints a table and writes JSON.
+
+    .venv/bin/python benchmarks/sweep_throughput.py --json runs/sweep_throughput.json
+
+Three sweeps, each run three ways (1 worker, 2 workers, Ray with 2 CPUs):
+- ``example``: the 8 episodes of issue 16 (benchmarks/sweep_example.toml); the rows must be
+  identical (apart from the timing columns) all three ways;
+- ``long``: 8 equal episodes of 1-3 s each (swap at N = 100, APF, seeds 0-7 with spawn
+  jitter), long enough that starting the processes does not dominate: the 2-worker speedup;
+- ``tiny``: 100 episodes of a few ms (a plan the guard rejects at N = 3): what each episode
+  costs the machinery (pool IPC or a Ray task) beyond its own work.
+
+``wall_s`` includes starting the pool or Ray; ``steady_epm`` counts from the first row to the
+last (startup excluded). The load average is read before and after each run: other people's
+work on the same cores slows the 2-worker runs most.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from skysim.sweep import LOCAL, identity, load_sweep, run_sweep, sweep_from_dict
+
+HERE = Path(__file__).resolve().parent
+SWAP = "All drones swap positions with the drone directly opposite to you."
+LONG = {"commands": [SWAP], "drones": [100], "filters": ["apf"], "seeds": list(range(8)),
+        "config": {"sim": {"spawn_jitter_m": 0.1}}}
+TINY = {"commands": ["Form a sphere of radius 4 m at 2.5 m height"], "drones": [3],
+        "seeds": list(range(100))}
+WAYS = (("1 worker", {"workers": 1}), ("2 workers", {"workers": 2}),
+        ("ray (2 CPUs)", {"workers": 2, "ray_address": LOCAL}))
+
+
+def measure(spec: Any, options: dict[str, Any], out: Path) -> dict[str, Any]:
+    """Run ``spec`` one way into ``out``; its timings and rows."""
+    stamps: list[float] = []
+    first_work: list[float] = []
+    load_before = os.getloadavg()[0]
+    began = time.perf_counter()
+    result = run_sweep(spec, out, progress=False, plots=False,
+                       on_row=lambda row: (stamps.append(time.perf_counter()),
+                                           first_work.append(row.get("wall_s") or 0.0)),
+                       **options)
+    wall = time.perf_counter() - began
+    n = len(result.rows)
+    work = sum(row.get("wall_s") or 0.0 for row in result.rows)
+    steady = (n - 1) / (stamps[-1] - stamps[0]) * 60 if n > 1 and stamps[-1] > stamps[0] \
+        else None
+    lanes = options.get("workers", 1)
+    return {"episodes": n, "wall_s": wall, "episodes_per_min": n / wall * 60,
+            "steady_epm": steady, "episode_work_s": work / n,
+            "startup_s": stamps[0] - began - first_work[0] if stamps else None,
+            "overhead_per_episode_s": max(0.0, (wall * lanes - work) / n),
+            "load_before": load_before, "load_after": os.getloadavg()[0],
+            "rows": result.rows}
+
+
+def bench(name: str, spec: Any, root: Path) -> dict[str, Any]:
+    """One sweep three ways; identical-rows check and the 2-worker speedup."""
+    runs = {label: measure(spec, options, root / f"{name}-{index}")
+            for index, (label, options) in enumerate(WAYS)}
+    reference = [identity(row) for row in runs["1 worker"]["rows"]]
+    identical = all([identity(r) for r in run["rows"]] == reference for run in runs.values())
+    for run in runs.values():
+        del run["rows"]
+    return {"sweep": name, "identical_rows": identical, "runs": runs,
+            "speedup_2_workers": runs["1 worker"]["wall_s"] / runs["2 workers"]["wall_s"],
+            "speedup_ray": runs["1 worker"]["wall_s"] / runs["ray (2 CPUs)"]["wall_s"]}
+
+
+def table(results: list[dict[str, Any]]) -> str:
+    """The report as a plain-text table."""
+    lines = [f"{'sweep':8} {'way':13} {'eps':>4} {'wall s':>7} {'ep/min':>7} {'steady':>7} "
+             f"{'work s':>7} {'ovh s/ep':>8} {'load':>9}"]
+    for result in results:
+        for label, run in result["runs"].items():
+            steady = f"{run['steady_epm']:7.1f}" if run["steady_epm"] else f"{'—':>7}"
+            lines.append(f"{result['sweep']:8} {label:13} {run['episodes']:4d} "
+                         f"{run['wall_s']:7.1f} {run['episodes_per_min']:7.1f} {steady} "
+                         f"{run['episode_work_s']:7.3f} {run['overhead_per_episode_s']:8.3f} "
+                         f"{run['load_before']:4.1f}>{run['load_after']:<4.1f}")
+        lines.append(f"{'':8} identical rows: {result['identical_rows']} · 2 workers "
+                     f"{result['speedup_2_workers']:.2f}x, ray {result['speedup_ray']:.2f}x "
+                     "faster than 1 worker (wall, startup included)")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    """Run the chosen sweeps, print the table, write the JSON."""
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--sweeps", default="example,long,tiny",
+                        help="comma-separated: example, long, tiny")
+    parser.add_argument("--json", metavar="PATH", help="write the report here")
+    args = parser.parse_args()
+    specs = {"example": lambda: load_sweep(HERE / "sweep_example.toml"),
+             "long": lambda: sweep_from_dict(LONG, "long"),
+             "tiny": lambda: sweep_from_dict(TINY, "tiny")}
+    with tempfile.TemporaryDirectory() as root:
+        results = [bench(name, specs[name](), Path(root)) for name in args.sweeps.split(",")]
+    report = {"cpus": os.cpu_count(), "results": results}
+    print(table(results))
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+
+
+if __name__ == "__main__":
+    main()
