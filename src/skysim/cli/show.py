@@ -21,7 +21,11 @@ def add(commands: argparse._SubParsersAction) -> None:
                     "validation.png and the flight's metrics.json, figures, flight.gif and "
                     "recording.mcap (docs/shows.md). Exit 5 if the show is not valid or the "
                     "flight collided.")
-    parser.add_argument("file", metavar="FILE.toml", help="show file (docs/shows.md)")
+    parser.add_argument("file", metavar="FILE.toml", nargs="?",
+                        help="show file (docs/shows.md)")
+    parser.add_argument("--command", metavar="TEXT",
+                        help="instead of a file: a command of several steps, one scene each "
+                             "(\"form a circle, spin it for 10 s, then make a star and land\")")
     parser.add_argument("--out", metavar="DIR", help="output directory (default: runs/show-<name>)")
     parser.add_argument("--drones", "-n", type=int, metavar="N",
                         help="number of drones (default: the file's drones, else 10)")
@@ -44,16 +48,20 @@ def handle(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from skysim.config import Config, load_config
+    from skysim.errors import InvalidInput
     from skysim.scenario import slugify
     from skysim.show.runner import run_show
-    from skysim.show.spec import load_show
+    from skysim.show.spec import load_show, show_from_command
 
     base = load_config(args.config) if args.config else Config()
     if args.planner:
         base = replace(base, planner=replace(base.planner, name=args.planner))
     if args.seed is not None:
         base = replace(base, seed=args.seed)
-    spec = load_show(args.file, base)
+    if (args.file is None) == (args.command is None):
+        raise InvalidInput("give a show file or --command TEXT (one of them)")
+    spec = load_show(args.file, base) if args.file else show_from_command(args.command,
+                                                                          base=base)
     out = Path(args.out or Path("runs") / f"show-{slugify(spec.name)}")
     say = (lambda line: print(line, file=sys.stderr)) if args.json else print
     result = run_show(spec, out, n=args.drones, fly=not args.no_fly, backend=args.backend,

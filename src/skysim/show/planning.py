@@ -6,7 +6,9 @@ first), exactly as `skysim run` plans a command from the current state: the conf
 planner, then `skysim.guard.check_goals`, then `skysim.assignment.assigned_goals` unless
 the plan fixed who goes where. A scene of several steps ("take off, then form a circle")
 gets one transition per step. Each transition is planned by
-`skysim.show.resolve.plan_transition`; each scene ends with a `Hold`.
+`skysim.show.resolve.plan_transition`; a moving formation ("spin it for 10 s") is a
+`skysim.show.moving.Moving` segment from where the drones are (a timed hold a `Hold`);
+each scene ends with a `Hold`.
 """
 
 from __future__ import annotations
@@ -20,10 +22,13 @@ import numpy as np
 from skysim.assignment import assigned_goals
 from skysim.config import Config
 from skysim.errors import SkySimError
+from skysim.formations.motion import Motion
 from skysim.guard import check_goals
 from skysim.planners.base import PLANNERS, PlanContext, Planner
 from skysim.planners.offline.sequence import split_steps
+from skysim.planners.timed import motion_of
 from skysim.plugins import load_plugins
+from skysim.show.moving import Moving
 from skysim.show.resolve import PathLimits, Resolution, plan_transition
 from skysim.show.segments import Hold, Segment, Timeline
 from skysim.show.spec import SceneSpec, ShowLimits, ShowSpec
@@ -60,10 +65,11 @@ class ScenePlan:
                 "start_s": self.start_s, "end_s": self.end_s,
                 "transition_s": self.transition_s, "hold_s": self.hold_s,
                 "staggered_drones": sum(r.staggered for r in self.resolutions),
-                "max_delay_s": max(float(r.transition.delays.max()) for r in self.resolutions),
+                "max_delay_s": max((float(r.transition.delays.max())
+                                    for r in self.resolutions), default=0.0),
                 "detoured_drones": sum(r.detoured for r in self.resolutions),
                 "resolution_rounds": sum(r.rounds for r in self.resolutions),
-                "slowed_by": max(r.stretch for r in self.resolutions),
+                "slowed_by": max((r.stretch for r in self.resolutions), default=1.0),
                 "unresolved_pairs": self.conflicts,
                 "notes": list(self.notes), "warnings": list(self.warnings)}
 
@@ -135,10 +141,15 @@ def _plan_scene(index: int, scene: SceneSpec, current: np.ndarray, clock: float,
     warnings: list[str] = []
     resolutions, segments = [], []
     for text in texts:
-        goals, plan_notes, plan_warnings = scene_goals(index, text, current, planner, ctx,
-                                                       config)
+        goals, plan_notes, plan_warnings, motion = scene_goals(index, text, current, planner,
+                                                               ctx, config)
         notes += plan_notes
         warnings += plan_warnings
+        if motion is not None:  # a moving formation: its own segment, from where it is
+            segments.append(Hold(current, motion.duration_s) if motion.kind == "hold"
+                            else Moving(current, motion))
+            current = goals
+            continue
         # transition_s is the whole move: shared by the steps of a scene of several
         share = scene.transition_s / len(texts)
         resolution = plan_transition(current, goals, limits, share, resolve)
@@ -156,9 +167,10 @@ def _plan_scene(index: int, scene: SceneSpec, current: np.ndarray, clock: float,
 
 def scene_goals(index: int, text: str, positions: np.ndarray, planner: Planner,
                 ctx: PlanContext, config: Config
-                ) -> tuple[np.ndarray, list[str], list[str]]:
+                ) -> tuple[np.ndarray, list[str], list[str], Motion | None]:
     """Goals (N, 3) m in drone order for ``text`` planned from ``positions`` (N, 3) m, with
-    the plan's notes and warnings; errors name scene ``index``."""
+    the plan's notes and warnings, and its `Motion` for a moving formation (the goals are
+    then where it ends); errors name scene ``index``."""
     try:
         plan = planner.plan(text, SwarmState.at_rest(positions), ctx)
         goals = check_goals(plan.goals, len(positions), config.geofence, landing=plan.landing)
@@ -166,4 +178,4 @@ def scene_goals(index: int, text: str, positions: np.ndarray, planner: Planner,
         raise type(error)(f"scene {index} ('{text}'): {error}") from None
     if not plan.ordered:
         goals = assigned_goals(positions, goals)
-    return goals, list(plan.notes), list(plan.warnings)
+    return goals, list(plan.notes), list(plan.warnings), motion_of(plan.spec)

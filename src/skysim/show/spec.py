@@ -93,6 +93,22 @@ class ShowSpec:
     config: Config = Config()
 
 
+def show_from_command(text: str, drones: int | None = None, base: Config | None = None,
+                      name: str | None = None) -> ShowSpec:
+    """The show a command of several steps describes: one scene per step ("form a circle,
+    spin it for 10 s, then make a star and land" -> four scenes), each with the defaults a
+    show file's ``[[scene]] command = "..."`` gets, so it plans to the same timeline."""
+    from skysim.planners.offline.sequence import split_steps
+
+    if not isinstance(text, str) or not text.strip():
+        raise InvalidInput("a show from a command needs the command text")
+    steps = split_steps(text.strip())
+    if len(steps) > MAX_SCENES:
+        raise InvalidInput(f"a show may have at most {MAX_SCENES} scenes")
+    return ShowSpec(name or text.strip()[:60], tuple(SceneSpec(step) for step in steps),
+                    drones, ShowLimits(), base or Config())
+
+
 def load_show(path: str | Path, base: Config | None = None) -> ShowSpec:
     """Read and validate a show TOML file; ``base`` is the config its [config] overrides."""
     data = read_toml(path, "show file", InvalidInput)
