@@ -80,3 +80,28 @@ def fly_motion(session: Session, motion: Motion, base: np.ndarray) -> bool:
                  motion=motion.to_dict(), started_s=began, tracking_error_m=summary,
                  drone_ticks=int(sum(len(e) for e in errors)))
     return True
+
+
+class MotionPlayer:
+    """A motion played one tick at a time by a loop that owns its ticks (the ground
+    station): ``next_goals()`` gives the lead goals (N, 3) m of the coming tick, advancing
+    the motion's clock by dt while not ``done``; ``end`` is where it stops, (N, 3) m."""
+
+    def __init__(self, base: np.ndarray, motion: Motion, dt: float, kp: float) -> None:
+        self.base, self.motion, self.dt, self.kp = np.asarray(base, float), motion, dt, kp
+        self.ticks = int(np.ceil(motion.duration_s / dt - 1e-9))
+        self.tick = 0
+        self.end = end_positions(self.base, motion)
+
+    @property
+    def done(self) -> bool:
+        """True once every tick of the motion has been handed out."""
+        return self.tick >= self.ticks
+
+    def next_goals(self) -> np.ndarray:
+        """The lead goals of the coming tick (the end formation once done)."""
+        if self.done:
+            return self.end
+        times = (self.tick + np.arange(2)) * self.dt
+        self.tick += 1
+        return lead_goals(sample(self.base, self.motion, times)[0], self.dt, self.kp)[0]

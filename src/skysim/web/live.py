@@ -20,9 +20,11 @@ import numpy as np
 
 from skysim.config import Config
 from skysim.control.session import Session
+from skysim.control.tracking import MotionPlayer
 from skysim.control.worker import PendingPlan, submit_plan, submit_prepared
 from skysim.errors import PlanRejected, SkySimError
 from skysim.planners.base import Planner
+from skysim.planners.timed import motion_of
 from skysim.telemetry.recorder import MemoryRecorder
 from skysim.types import Plan
 from skysim.web.confirm import CONFIRM_TIMEOUT_S, AwaitingConfirmation, ConfirmationGate, Parked
@@ -53,6 +55,7 @@ class LiveSession:
         self.confirm_timeout_s = CONFIRM_TIMEOUT_S
         self._pending: tuple[CommandRecord, PendingPlan] | None = None
         self._flying: Flight | None = None
+        self._motion: MotionPlayer | None = None
         self._stats: dict[str, float | None] = {}
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
@@ -83,6 +86,7 @@ class LiveSession:
                 self._cancel(f"cancelled: not confirmed within {self.confirm_timeout_s:g} s")
             if self.paused:
                 return
+            self._play_motion()
             self.session.tick()
             self._after_tick()
 
@@ -208,8 +212,12 @@ class LiveSession:
         return submit_prepared(plan, self._prepare, self.config.planner.timeout_s)
 
     def _fly(self, record: CommandRecord, plan: Plan, goals: np.ndarray) -> None:
-        """Make ``goals`` (N, 3) m current and log "plan_applied" (one segment per step)."""
-        self._set_goals(goals)
+        """Make ``goals`` (N, 3) m current and log "plan_applied" (one segment per step); a
+        moving formation plays from the goals held now (`MotionPlayer`), then ends there."""
+        motion = motion_of(plan.spec)
+        self._motion = None if motion is None else MotionPlayer(
+            self.session.goals, motion, self.config.sim.dt, self.config.apf.kp)
+        self._set_goals(goals if self._motion is None else self.session.goals.copy())
         self.session.emit("plan_applied", f"{plan.planner}: {plan.command}",
                           command=plan.command, planner=plan.planner,
                           latency_s=plan.latency_s, notes=list(plan.notes),
@@ -244,7 +252,7 @@ class LiveSession:
         if flight is not None:
             if flight.note_traffic(self.session.traffic):
                 self.log.touch()
-            if not flight.replanning:
+            if not flight.replanning and self._motion is None:
                 self._judge_flight(flight, error, float(speeds.max(initial=0.0)))
         recorder = self.session.recorder
         if isinstance(recorder, MemoryRecorder) and recorder.ticks * state.n > \
@@ -310,6 +318,14 @@ class LiveSession:
             record.finish(status, message, reason)
             self.log.touch()
 
+    def _play_motion(self) -> None:
+        """While a moving formation plays, its goals for this tick (the end once done)."""
+        if self._motion is not None:
+            self.session.goals = self._motion.next_goals()
+            if self._motion.done:
+                self._set_goals(self._motion.end)
+                self._motion = None
+
     def _set_goals(self, goals: np.ndarray) -> None:
         self.session.goals = goals
         self.goals_version += 1
@@ -317,6 +333,7 @@ class LiveSession:
     def _new_session(self, n: int, positions: np.ndarray | None,
                      planner: Planner | None = None) -> Session:
         """A new `Session` (episode); it keeps the current planner unless given one."""
+        self._motion = None  # a moving formation of the old episode plays no more
         recorder = MemoryRecorder(dtype=np.float32)
         current = getattr(self, "session", None)
         planner = planner or (current.planner if current is not None else None)
