@@ -241,11 +241,13 @@ def test_rclpy_entry_point_without_ros_says_how_to_get_it():
 
 
 def test_send_with_no_bridge_listening_fails_with_a_clear_line(dds_env):
-    """A command nobody received is an error, never a silent exit 0."""
+    """A command nobody received is an error, never a silent exit 0. (Domain 231 is
+    outside the fixture's range: a participant another test left in a worker process may
+    still hold a domain the fixture hands out again.)"""
     began = time.monotonic()
     sender = subprocess.run([sys.executable, "-m", "skysim", "ros2", "send", "land",
-                             "--wait", "1"], env=dds_env, capture_output=True, text=True,
-                            timeout=60)
+                             "--wait", "1"], env=dict(dds_env, ROS_DOMAIN_ID="231"),
+                            capture_output=True, text=True, timeout=60)
     assert sender.returncode == 1
     assert "nobody subscribes to /skysim/user_command" in sender.stderr
     assert len(sender.stderr.strip().splitlines()) == 1
