@@ -8,7 +8,7 @@ SWAP = "All drones swap positions with the drone directly opposite to you."
 SMALL = f"""
 name = "small"
 commands = ["{CIRCLE}", "{SWAP}"]
-drones = [6]
+drones = [4]
 filters = ["apf", "cbf"]
 seeds = [0, 1]
 [config]

@@ -87,3 +87,26 @@ def test_missing_sweep_file_and_bad_flags(tmp_path, capsys):
     sweep = write_sweep(tmp_path, f'commands = ["{CIRCLE}"]\n')
     assert main(["sweep", str(sweep), "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
     assert "--workers must be at least 1" in capsys.readouterr().err
+
+
+def test_row_holds_every_metrics_json_field(tmp_path):
+    """With --episode-reports the episode writes `skysim run`'s files; its row holds every
+    field of that metrics.json, flattened, with the same values (but the trajectory.csv
+    stride, which describes a file rows do not have)."""
+    import json
+
+    from skysim.sweep.episode import flatten, is_timing
+
+    episode = sweep_from_dict({"commands": [f"take off, then {CIRCLE}"],
+                               "drones": [4]}).episodes()[0]
+    row = run_episode(episode, report_dir=str(tmp_path))
+    metrics = json.loads((tmp_path / "00000" / "metrics.json").read_text(encoding="utf-8"))
+    assert row["status"] == "converged", row["error"]
+    expected = flatten(metrics)
+    assert "segments.1.command" in expected  # two steps flown
+    for column, value in expected.items():
+        if column not in ("drones", "filter", "backend", "planner", "seed",
+                          "trajectory_csv_stride_ticks"):
+            assert column in row, column
+            if not is_timing(column):
+                assert row[column] == value, column
