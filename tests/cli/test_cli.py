@@ -151,3 +151,15 @@ def test_the_bridge_names_a_large_swarm_by_its_first_and_last_drones():
     assert _name_range(["a", "b", "c"]) == "a, b, c"
     names = [f"cf{i}" for i in range(1, 1001)]
     assert _name_range(names) == "cf1, cf2, cf3, ..., cf1000"
+
+
+def test_plan_takes_the_speed_limit_from_the_config_as_run_does(tmp_path, capsys):
+    """A rotation at 12 deg/s on r = 3 m needs 0.63 m/s: over the default v_max 0.5, within
+    a config's v_max 1.0; `skysim plan` judges it by the config's limit, as `skysim run`."""
+    fast = tmp_path / "fast.toml"
+    fast.write_text("[apf]\nv_max = 1.0\n")
+    command = ("form a circle of radius 3 m at 2 m, then rotate it at 12 degrees per second "
+               "for 15 seconds")
+    assert main(["plan", command, "--drones", "10", "--config", str(fast)]) == 0, \
+        capsys.readouterr()
+    assert "rotate" in capsys.readouterr().out.lower()

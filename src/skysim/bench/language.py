@@ -79,7 +79,8 @@ def run_case(planner: Planner, case: Case, config: Config) -> tuple[Outcome, flo
     A `SkySimError` is a refusal; any other exception is recorded as a crash (one line).
     """
     start = start_positions(case)
-    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min, home=start)
+    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min, home=start,
+                      v_max=config.apf.v_max)
     began = time.perf_counter()
     try:
         plan = planner.plan(case.command, SwarmState.at_rest(start), ctx)

@@ -43,7 +43,8 @@ def bench_case(planner: Planner, n: int, command: str, repeats: int,
                config: Config) -> dict[str, Any]:
     """Time ``planner`` on ``command`` for N drones; tokens from its request log."""
     state = SwarmState.at_rest(spawn_grid(n, config.sim, config.geofence, config.seed))
-    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min)
+    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min,
+                      v_max=config.apf.v_max)
     log = getattr(planner, "request_log", None)
     samples, errors = [], []
     for _ in range(repeats):

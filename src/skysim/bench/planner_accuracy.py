@@ -53,7 +53,8 @@ def judge(planner: Planner, command: str, n: int, config: Config,
           tolerance_m: float) -> dict[str, Any]:
     """One command at N: valid, correct, latency and the reason when it was refused."""
     state = SwarmState.at_rest(spawn_grid(n, config.sim, config.geofence, config.seed))
-    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min)
+    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min,
+                      v_max=config.apf.v_max)
     began = time.perf_counter()
     try:
         plan = planner.plan(command, state, ctx)

@@ -99,7 +99,8 @@ def make_case(scenario: str, n: int, seed: int = 0, config: Config | None = None
         goals = assigned_goals(start, box_lattice(n))
     elif scenario in _TEXT:
         plan = OfflinePlanner().plan(_TEXT[scenario], SwarmState.at_rest(start),
-                                     PlanContext(config.geofence, config.apf.r_min))
+                                     PlanContext(config.geofence, config.apf.r_min,
+                                                 v_max=config.apf.v_max))
         goals = plan.goals if plan.ordered else assigned_goals(start, plan.goals)
     else:
         raise ValueError(f"unknown scenario {scenario!r}; valid: {', '.join(SCENARIOS)}")

@@ -54,7 +54,8 @@ def handle(args: argparse.Namespace) -> int:
     if positions is None:
         positions = start_positions(n, config.sim, config.geofence, config.seed)
     planner, _, _ = load_components(config)
-    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min)
+    ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min,
+                      v_max=config.apf.v_max)
     pending = submit_plan(planner, text, SwarmState.at_rest(positions), ctx,
                           config.planner.timeout_s)
     while (plan := pending.poll()) is None:
