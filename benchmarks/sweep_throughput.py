@@ -6,7 +6,7 @@ instance, and each one's per-episode overhead; prints a table and writes JSON.
 Three sweeps, each run three ways (1 worker, 2 workers, Ray with 2 CPUs):
 - ``example``: the 8 episodes of issue 16 (benchmarks/sweep_example.toml); the rows must be
   identical (apart from the timing columns) all three ways;
-- ``long``: 8 equal episodes of 1-3 s each (swap at N = 100, APF, seeds 0-7 with spawn
+- ``long``: 16 equal episodes of about 1 s each (swap at N = 100, APF, seeds 0-15 with spawn
   jitter), long enough that starting the processes does not dominate: the 2-worker speedup;
 - ``tiny``: 100 episodes of a few ms (a plan the guard rejects at N = 3): what each episode
   costs the machinery (pool IPC or a Ray task) beyond its own work.
@@ -30,7 +30,7 @@ from skysim.sweep import LOCAL, identity, load_sweep, run_sweep, sweep_from_dict
 
 HERE = Path(__file__).resolve().parent
 SWAP = "All drones swap positions with the drone directly opposite to you."
-LONG = {"commands": [SWAP], "drones": [100], "filters": ["apf"], "seeds": list(range(8)),
+LONG = {"commands": [SWAP], "drones": [100], "filters": ["apf"], "seeds": list(range(16)),
         "config": {"sim": {"spawn_jitter_m": 0.1}}}
 TINY = {"commands": ["Form a sphere of radius 4 m at 2.5 m height"], "drones": [3],
         "seeds": list(range(100))}
@@ -75,6 +75,32 @@ def bench(name: str, spec: Any, root: Path) -> dict[str, Any]:
             "speedup_ray": runs["1 worker"]["wall_s"] / runs["ray (2 CPUs)"]["wall_s"]}
 
 
+def spin(_: int) -> float:
+    """A fixed amount of pure CPU work (about a second); its own wall time."""
+    began = time.perf_counter()
+    total = 0
+    for i in range(12_000_000):
+        total += i & 7
+    return time.perf_counter() - began
+
+
+def machine_parallelism() -> dict[str, float]:
+    """What 2 processes can gain on this machine right now: 4 spins on 1 process against 4
+    on 2 (the ceiling for the 2-worker speedup, with other people's load as it is)."""
+    import multiprocessing
+
+    context = multiprocessing.get_context("spawn")
+    timings = {}
+    for workers in (1, 2):
+        with context.Pool(workers) as pool:
+            pool.map(spin, range(workers))  # started and warm
+            began = time.perf_counter()
+            pool.map(spin, range(4), chunksize=1)
+            timings[workers] = time.perf_counter() - began
+    return {"one_s": timings[1], "two_s": timings[2], "speedup": timings[1] / timings[2],
+            "load": os.getloadavg()[0]}
+
+
 def table(results: list[dict[str, Any]]) -> str:
     """The report as a plain-text table."""
     lines = [f"{'sweep':8} {'way':13} {'eps':>4} {'wall s':>7} {'ep/min':>7} {'steady':>7} "
@@ -102,9 +128,12 @@ def main() -> None:
     specs = {"example": lambda: load_sweep(HERE / "sweep_example.toml"),
              "long": lambda: sweep_from_dict(LONG, "long"),
              "tiny": lambda: sweep_from_dict(TINY, "tiny")}
+    ceiling = machine_parallelism()
     with tempfile.TemporaryDirectory() as root:
         results = [bench(name, specs[name](), Path(root)) for name in args.sweeps.split(",")]
-    report = {"cpus": os.cpu_count(), "results": results}
+    report = {"cpus": os.cpu_count(), "machine_parallelism": ceiling, "results": results}
+    print(f"machine: {os.cpu_count()} CPUs; 2 processes of pure CPU work ran "
+          f"{ceiling['speedup']:.2f}x faster than 1 (load {ceiling['load']:.1f})")
     print(table(results))
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)

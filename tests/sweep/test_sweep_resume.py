@@ -57,10 +57,7 @@ def test_resume_after_sigkill(tmp_path):
     before, workers = start_and_kill(sweep, out, after=3)
     assert 3 <= len(before) < len(every)
     assert workers  # the pool worker (and multiprocessing's resource tracker)
-    deadline = time.monotonic() + 10
-    while any(alive(pid) for pid in workers) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not any(alive(pid) for pid in workers), "a worker outlived its killed driver"
+    assert gone(workers, within_s=10), "a worker outlived its killed driver"
     assert not (out / "results.csv").exists()
     with (out / JOURNAL).open("a", encoding="utf-8") as journal:
         journal.write('{"episode": 7, "key": "torn by the kill", "sta')  # no newline
@@ -85,6 +82,14 @@ def children(pid: int) -> list[int]:
     return found
 
 
+def gone(pids: list[int], within_s: float) -> bool:
+    """Wait up to ``within_s`` for every one of ``pids`` to stop; True if they did."""
+    deadline = time.monotonic() + within_s
+    while any(alive(pid) for pid in pids) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    return not any(alive(pid) for pid in pids)
+
+
 def alive(pid: int) -> bool:
     """True while ``pid`` runs (a zombie is not running)."""
     fields = _stat(pid)
@@ -98,3 +103,25 @@ def _stat(pid: int) -> list[str]:
     except OSError:
         return []
 
+
+
+def test_ctrl_c_stops_at_once_and_says_how_to_resume(tmp_path):
+    """SIGINT: the episodes in flight stop now (not when they finish), exit 130, and the
+    journal keeps what finished."""
+    sweep = write_sweep(tmp_path, TWELVE)
+    out = tmp_path / "out"
+    command = [sys.executable, "-m", "skysim", "sweep", str(sweep), "--out", str(out),
+               "--workers", "2", "--quiet"]
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (out / JOURNAL).exists():
+        time.sleep(0.05)
+    workers = children(process.pid)
+    process.send_signal(signal.SIGINT)
+    sent = time.monotonic()
+    _, err = process.communicate(timeout=30)
+    assert process.returncode == 130
+    assert time.monotonic() - sent < 5.0
+    assert "--resume goes on" in err.decode() and "skysim: interrupted" in err.decode()
+    assert gone(workers, within_s=3)
+    assert 1 <= len(journal_keys(out)) < 12

@@ -49,10 +49,15 @@ def handle(args: argparse.Namespace) -> int:
     where = "Ray" + (f" at {args.ray}" if args.ray else " (local)") if args.ray is not None \
         else f"{args.workers or 'all'} worker(s)"
     print(f"sweep {spec.name}: {total} episodes on {where}", file=sys.stderr)
-    result = run_sweep(spec, args.out, workers=args.workers, ray_address=args.ray,
-                       resume=args.resume, cpus_per_task=args.cpus_per_task,
-                       episode_reports=args.episode_reports, plots=not args.no_plots,
-                       progress=not args.quiet)
+    try:
+        result = run_sweep(spec, args.out, workers=args.workers, ray_address=args.ray,
+                           resume=args.resume, cpus_per_task=args.cpus_per_task,
+                           episode_reports=args.episode_reports, plots=not args.no_plots,
+                           progress=not args.quiet)
+    except KeyboardInterrupt:
+        print(f"stopped: the episodes finished are in {args.out}/journal.jsonl; the same "
+              "command with --resume goes on", file=sys.stderr)
+        raise
     print(f"{len(result.rows)} episodes ({result.ran} run now, {result.skipped} already "
           f"done), {result.failed} not flown · wrote {', '.join(str(p) for p in result.files)}")
     return 0

@@ -3,7 +3,7 @@
 Processes are started with ``spawn`` (a clean interpreter each: no state inherited from the
 driver) and single-threaded BLAS (`SINGLE_THREAD_ENV`), so K workers use K cores and an
 episode computes the same numbers wherever it runs. A worker whose driver dies (SIGKILL)
-exits within a second instead of flying on for nobody.
+exits within a second instead of flying on for nobody; Ctrl-C is the driver's alone.
 """
 
 from __future__ import annotations
@@ -44,14 +44,27 @@ def pool_rows(episodes: Sequence[Episode], workers: int,
                                    initializer=_init_worker, initargs=(os.getpid(),))
         futures: list[Future] = [pool.submit(run_episode, episode, report_dir)
                                  for episode in schedule(episodes)]
+    finished = False
     try:
         for future in as_completed(futures):
             yield future.result()
+        finished = True
     except BrokenProcessPool:
         raise SkySimError("a sweep worker process died (out of memory?); the episodes "
                           "finished are journaled: rerun with --resume") from None
     finally:
+        processes = _processes(pool)
         pool.shutdown(wait=False, cancel_futures=True)
+        if not finished:  # Ctrl-C or an error: stop the episodes in flight now
+            for process in processes:
+                process.terminate()
+
+
+def _processes(pool: ProcessPoolExecutor) -> list[Any]:
+    """The pool's worker processes (the executor has no public call to stop them; without
+    it, exiting waits for the episodes in flight to finish). Read before shutdown, which
+    forgets them."""
+    return list((getattr(pool, "_processes", None) or {}).values())
 
 
 @contextmanager
@@ -70,8 +83,13 @@ def single_threaded() -> Iterator[None]:
 
 
 def _init_worker(driver_pid: int) -> None:
-    """Warm the imports, and exit when the driver is gone."""
+    """Warm the imports, leave Ctrl-C to the driver (an interrupted flight must never be
+    journaled as a finished one), and exit when the driver is gone."""
+    import signal
+
     from skysim.plugins import load_plugins
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     from skysim.run import fly  # noqa: F401  (imported once, before the first episode)
 
     load_plugins()

@@ -1,10 +1,11 @@
 """Run episodes as Ray tasks (the ``sweep`` extra) and stream rows back as they finish.
 
-``address`` None starts a local Ray instance with ``workers`` CPUs (or uses the one this
-process already joined); "auto" or "HOST:6379" joins a running cluster, whose every node
-needs SkySim installed (docs/sweeps.md). Each episode is one task asking ``cpus_per_task``
-CPUs; a bounded window of tasks is in flight so a sweep of a million episodes does not
-submit a million tasks at once. Rows are gathered on the driver with ``ray.wait``.
+``address`` None starts a new local Ray instance with ``workers`` CPUs (or uses the one
+this process already joined; never a Ray another process started on this machine); "auto"
+or "HOST:6379" joins a running cluster, whose every node needs SkySim installed
+(docs/sweeps.md). Each episode is one task asking ``cpus_per_task`` CPUs; a bounded window
+of tasks is in flight so a sweep of a million episodes does not submit a million tasks at
+once. Rows are gathered on the driver with ``ray.wait``.
 """
 
 from __future__ import annotations
@@ -65,8 +66,8 @@ def _connect(ray: Any, address: str | None, workers: int | None) -> bool:
                                "runtime_env": {"env_vars": SINGLE_THREAD_ENV}}
     if address is None and workers:
         options["num_cpus"] = workers
-    try:
-        ray.init(address=address, **options)
+    try:  # "local": a new instance of our own, never one another process started here
+        ray.init(address=address or "local", **options)
     except (ConnectionError, RuntimeError, ValueError) as error:
         where = address or "a local Ray instance"
         raise SkySimError(f"cannot start or reach Ray at {where}: "
