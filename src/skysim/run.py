@@ -159,8 +159,8 @@ def fly_and_report(config: Config, n: int, steps: Sequence[Step], out_dir: str |
     events.json, the figures and (LLM planners) planner_log.csv into ``out_dir``. The
     MCAP file holds every tick; beyond max_drone_ticks trajectory.csv and the figures are
     drawn from the thinned copy (metrics.json "memory" says so)."""
-    from skysim.telemetry.mcap_recorder import RunRecording
     from skysim.telemetry.report import write_report
+    from skysim.telemetry.run_recording import RunRecording
 
     with RunRecording(Path(out_dir) / "recording.mcap", steps) as mcap:
         result = fly(config, n, steps, positions=positions, realtime=realtime,

@@ -15,7 +15,8 @@ from skysim.config import Config
 from skysim.errors import BackendUnavailable
 from skysim.ros2.names import drone_names
 from skysim.telemetry.mcap_reader import read_run
-from skysim.telemetry.mcap_recorder import TOPIC_TYPES, McapRecorder, RunRecording
+from skysim.telemetry.mcap_recorder import TOPIC_TYPES, McapRecorder
+from skysim.telemetry.run_recording import RunRecording
 from skysim.types import Event, SwarmState
 
 N, TICKS, DT = 12, 6, 0.05
@@ -174,7 +175,7 @@ def test_missing_mcap_library_is_backend_unavailable(tmp_path, monkeypatch):
 
 
 def test_run_recording_without_mcap_writes_nothing(tmp_path, monkeypatch):
-    import skysim.telemetry.mcap_recorder as module
+    import skysim.telemetry.run_recording as module
 
     monkeypatch.setattr(module, "mcap_available", lambda: False)
     rec = RunRecording(tmp_path / "r.mcap")

@@ -119,7 +119,7 @@ def handle_bridge(args: argparse.Namespace) -> int:
     from skysim.ros2.bridge import Bridge
     from skysim.ros2.dds import DdsSwarmLink
     from skysim.ros2.standin import interrupt_on_sigterm
-    from skysim.telemetry.mcap_recorder import RunRecording
+    from skysim.telemetry.run_recording import RunRecording
 
     config = _ros2_config(config_from_args(args), args)
     n = args.drones or DEFAULT_DRONES

@@ -113,7 +113,7 @@ def fly_show(plan: ShowPlan, out_dir: str | Path | None = None, *,
     session = Session(config, plan.n, plan.start, recorder=MultiRecorder(recorder, meter),
                       planner=OfflinePlanner())
     if out_dir is not None:
-        from skysim.telemetry.mcap_recorder import RunRecording
+        from skysim.telemetry.run_recording import RunRecording
 
         with RunRecording(Path(out_dir) / "recording.mcap", steps) as mcap:
             session.recorder = MultiRecorder(recorder, meter, mcap.attach(session))
