@@ -99,8 +99,10 @@ def path_limits(config: Config, limits: ShowLimits) -> PathLimits:
 
 
 def plan_show(spec: ShowSpec, n: int | None = None, *, resolve: bool = True,
-              planner: Planner | None = None) -> ShowPlan:
-    """Plan ``spec`` for ``n`` drones (default: the file's ``drones``, else 10).
+              planner: Planner | None = None, start: np.ndarray | None = None) -> ShowPlan:
+    """Plan ``spec`` for ``n`` drones (default: the file's ``drones``, else 10) from
+    ``start`` (N, 3) m, world (default: the config's spawn layout; the ground station
+    passes where its swarm is).
 
     resolve=False keeps the straight synchronised paths (for comparison). Raises
     `CommandNotUnderstood` / `PlanRejected` naming the scene the planner refused.
@@ -111,7 +113,8 @@ def plan_show(spec: ShowSpec, n: int | None = None, *, resolve: bool = True,
     if planner is None:
         load_plugins()
         planner = PLANNERS.create(config.planner.name, config)
-    start = start_positions(n, config.sim, config.geofence, config.seed)
+    start = start_positions(n, config.sim, config.geofence, config.seed) if start is None \
+        else np.array(start, dtype=np.float64).reshape(n, 3)
     ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min, home=start,
                       v_max=config.apf.v_max)
     limits = path_limits(config, spec.limits)

@@ -35,6 +35,7 @@ from skysim.web.models import (
     SettingsIn,
     StateOut,
 )
+from skysim.web.show_routes import add_show_routes
 from skysim.web.stream import handle_message
 from skysim.web.voice import MAX_VOICE_BYTES, VoiceInput, add_voice_routes
 
@@ -71,6 +72,7 @@ def create_app(live: LiveSession, allowed_hosts: tuple[str, ...] = ("127.0.0.1",
     _add_error_handlers(app)
     _add_routes(app, live)
     add_voice_routes(app, live, voice)
+    add_show_routes(app, live)
     app.state.voice = voice
     app.add_api_websocket_route("/api/stream", _stream_endpoint(live, allowed_hosts))
     app.mount("/static", _Static(directory=str(STATIC)), name="static")

@@ -19,6 +19,7 @@ from skysim.errors import InvalidInput
 from skysim.planners.base import PLANNERS
 from skysim.plugins import load_plugins
 from skysim.safety.base import FILTERS
+from skysim.web import show_api
 from skysim.web.limits import MAX_WEB_DRONES, web_drone_count
 from skysim.web.live import LiveSession
 from skysim.web.pattern import added_positions
@@ -95,6 +96,9 @@ def frame(live: LiveSession, goals_seen: int = -1, log_seen: int = -1) -> dict[s
             out["goals"] = np.round(s.goals, 3).tolist()
         if log_seen != live.log.version:
             out["log"] = live.log.to_list()[-50:]
+        out.update(show_api.frame_fields(live))
+        if "ahead" in out:  # moving goals: sent every frame while they move
+            out["goals"] = np.round(s.goals, 3).tolist()
         return out
 
 
@@ -165,6 +169,7 @@ def _set_time_scale(live: LiveSession, scale: object) -> None:
 def _rebuild(live: LiveSession, n: int, positions: np.ndarray | None, why: str) -> None:
     live._supersede_pending(f"interrupted: {why}", status="interrupted")
     live._end_flight("interrupted", f"interrupted: {why}")
+    live.stop_show(f"stopped: {why}")
     session = live._new_session(n, positions)
     live.session = session
     live.episode += 1

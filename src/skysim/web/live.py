@@ -33,6 +33,7 @@ from skysim.web.health import LoopHealth
 from skysim.web.history import CommandLog, CommandRecord
 from skysim.web.limits import command_text, web_drone_count
 from skysim.web.pattern import pattern_plan
+from skysim.web.show_player import ShowPlayer
 from skysim.web.steps import StepRun, first_step
 
 MAX_RECORDED_DRONE_TICKS = 4_000_000
@@ -56,6 +57,7 @@ class LiveSession:
         self._pending: tuple[CommandRecord, PendingPlan] | None = None
         self._flying: Flight | None = None
         self._motion: MotionPlayer | None = None
+        self.show: ShowPlayer | None = None
         self._stats: dict[str, float | None] = {}
         self._thread: threading.Thread | None = None
         self._stop = threading.Event()
@@ -87,6 +89,7 @@ class LiveSession:
             if self.paused:
                 return
             self._play_motion()
+            self._play_show()
             self.session.tick()
             self._after_tick()
 
@@ -120,6 +123,7 @@ class LiveSession:
             record = self._add(text, source)
             self.session.emit("command", text, command=text)
             self._supersede_pending("a newer command was sent")
+            self.stop_show("stopped: a newer command was sent")
             s = self.session
             self._pending = (record, submit_plan(self.gate.wrap(s.planner), text, s.state,
                                                  s.ctx, self.config.planner.timeout_s,
@@ -149,6 +153,7 @@ class LiveSession:
             record = self._add(plan.command, "canvas")
             self.session.emit("command", plan.command, command=plan.command)
             self._supersede_pending("a drawn pattern was sent")
+            self.stop_show("stopped: a drawn pattern was sent")
             self._pending = (record, self._prepared(plan))
             return record
 
@@ -156,6 +161,7 @@ class LiveSession:
         """Hold everyone where they are now, dropping any pending plan."""
         with self.lock:
             self._supersede_pending("stopped: stop all", status="stopped")
+            self.stop_show("stopped: stop all")
             self._end_flight("stopped", "stopped: stop all")
             self._set_goals(self.session.state.positions.copy())
             self.session.emit("stop", "stop all: holding position")
@@ -326,6 +332,25 @@ class LiveSession:
                 self._set_goals(self._motion.end)
                 self._motion = None
 
+    def _play_show(self) -> None:
+        """While a show plays (`ShowPlayer`), its goals for this tick."""
+        if self.show is not None and self.show.active:
+            s, sim = self.session, self.config.sim
+            goals = self.show.goals(s.state.positions, sim.goal_tolerance_m, sim.dt,
+                                    self.config.apf.kp, s.time_s, s.emit)
+            if goals is not None:
+                s.goals = goals
+            if not self.show.active:
+                self.goals_version += 1
+
+    def stop_show(self, reason: str) -> None:
+        """End the show (a playing one holds the swarm at its reference now); Play can
+        start it again."""
+        if self.show is not None:
+            held = self.show.stop(reason, self.session.emit)
+            if held is not None:
+                self._set_goals(held)
+
     def _set_goals(self, goals: np.ndarray) -> None:
         self.session.goals = goals
         self.goals_version += 1
@@ -341,10 +366,12 @@ class LiveSession:
 
     @property
     def status(self) -> str:
-        """What the swarm is doing in one word: paused, planning, confirming (a plan awaits
-        a person's yes), flying or holding."""
+        """What the swarm is doing in one word: paused, show (a show plays), planning,
+        confirming (a plan awaits a person's yes), flying or holding."""
         if self.paused:
             return "paused"
+        if self.show is not None and self.show.active:
+            return "show"
         if self._pending is not None:
             return "planning"
         if self.gate.parked is not None:
