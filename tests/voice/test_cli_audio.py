@@ -84,7 +84,8 @@ def test_audio_and_text_together_is_usage_error(sphere_wav, capsys):
 
 def test_unknown_transcriber_lists_valid(sphere_wav, capsys):
     assert main(["plan", "--audio", str(sphere_wav), "--transcriber", "siri"]) == 2
-    assert "unknown transcriber 'siri'; valid: openai, pocketsphinx" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "unknown transcriber 'siri'; valid: openai, pocketsphinx, whisper" in err
 
 
 def test_openai_transcriber_from_the_command_line(tmp_path, sphere_wav, capsys):

@@ -42,6 +42,7 @@ TRANSCRIBERS: Registry[Transcriber] = Registry("transcriber")
 """Transcriber factories by name; each factory takes a `skysim.config.Config`."""
 
 TRANSCRIBERS.register_lazy("pocketsphinx", "skysim.voice.sphinx:make_sphinx_transcriber")
+TRANSCRIBERS.register_lazy("whisper", "skysim.voice.local_whisper:make_whisper_transcriber")
 TRANSCRIBERS.register_lazy("openai", "skysim.voice.openai_whisper:make_openai_transcriber")
 
 
