@@ -7,6 +7,7 @@ import { TimePlot, drawLatency } from "./plots.js";
 import { DrawPad } from "./draw.js";
 import { renderCurrent, renderHistory } from "./commands.js";
 import { PushToTalk } from "./voice.js";
+import { ShowPanel } from "./show.js";
 
 const $ = (id) => document.getElementById(id);
 const view = new View3D($("view3d"));
@@ -17,6 +18,7 @@ const pad = new DrawPad($("draw"), (points) => {
 const hooks = (window.skysim = { frames: 0, fps: 0, frame: null, settings: null });
 const talk = new PushToTalk({ button: $("mic"), input: $("command-input"), fly: $("fly-on-release"),
   status: $("voice-status") }, (text, source) => sendCommand(text, source), hooks);
+const shows = new ShowPanel($, view, hooks);
 let log = [], sent = [], recall = 0, plots = null, panelsDirty = true, current = null;
 
 function showError(error) { $("error").textContent = error ? String(error.message || error) : ""; }
@@ -66,6 +68,8 @@ function onFrame(frame) {
   view.setSwarm(frame.positions);
   pad.drones = frame.positions;
   if (frame.goals) view.goals = frame.goals;
+  view.ahead = frame.ahead || null; hooks.ahead = view.ahead ? view.ahead.length : 0;
+  shows.onShow(frame.show);
   if (frame.log) renderLog(frame.log);
   const st = frame.stats || {};
   $("hud-t").textContent = frame.t.toFixed(1);
@@ -80,7 +84,9 @@ function onFrame(frame) {
   const last = log[log.length - 1];
   const words = frame.status === "planning" ? "planning… holding last goals"
     : frame.status === "confirming" ? "awaiting confirmation… holding last goals"
-      : frame.status === "holding" && last ? last.message : frame.status;
+      : frame.show && (frame.status === "show" || (frame.status === "holding" && frame.show.status === "paused"))
+        ? `show: ${frame.show.message}`
+        : frame.status === "holding" && last ? last.message : frame.status;
   $("status").textContent = words; $("status").dataset.status = frame.status;
   if (plots) {
     plots.dmin.add(frame.t, { d: st.d_min_m });
@@ -92,7 +98,8 @@ function render(now) {
   hooks.frames += 1;
   hooks.times = (hooks.times || []).filter((t) => t > now - 1000).concat(now);
   hooks.fps = hooks.times.length;
-  view.show = { goals: $("show-goals").checked, trails: $("show-trails").checked, radius: $("show-radius").checked };
+  view.show = { goals: $("show-goals").checked, trails: $("show-trails").checked, radius: $("show-radius").checked,
+    ahead: $("show-ahead").checked };
   const t0 = performance.now();
   view.draw();
   const t1 = performance.now();
@@ -168,5 +175,6 @@ function bind() {
 
 bind();
 applySettings(await call("GET", "/api/settings"));
+shows.start().catch(showError);
 stream(onFrame, (up) => { if (!up) $("status").textContent = "reconnecting…"; });
 requestAnimationFrame(render);

@@ -14,7 +14,9 @@ export class View3D {
     this.fence = { lower: [-10, -10, 0.2], upper: [10, 10, 5] };
     this.rMin = 0.8;
     this.positions = []; this.goals = []; this.trails = [];
-    this.show = { goals: true, trails: true, radius: false };
+    this.ghosts = null; // a show's planned formation at the scrubbed time, (N, 3)
+    this.ahead = null; // each drone's planned path over the next seconds, (N, K, 3)
+    this.show = { goals: true, trails: true, radius: false, ahead: true };
     this.resetCamera();
     this.bindMouse();
   }
@@ -84,6 +86,8 @@ export class View3D {
     this.drawGround(b);
     if (this.show.trails) this.drawTrails(b);
     if (this.show.goals) this.drawGoals(b);
+    if (this.show.ahead && this.ahead) this.drawAhead(b);
+    if (this.ghosts) this.drawGhosts(b);
     this.drawDrones(b);
   }
 
@@ -124,6 +128,36 @@ export class View3D {
         if (started) ctx.lineTo(s[0], s[1]); else ctx.moveTo(s[0], s[1]);
         started = true;
       }
+    }
+    ctx.stroke();
+  }
+
+  // The path each drone is planned to fly next (a moving formation, a show): from where
+  // it is through its reference points, so a spin shows as arcs turning one way.
+  drawAhead(b) {
+    const ctx = this.ctx;
+    ctx.strokeStyle = "#c678dd"; ctx.lineWidth = 1.5; ctx.beginPath();
+    this.ahead.forEach((path, i) => {
+      const start = this.positions[i];
+      let prev = start ? this.project(start, b) : [0, 0, -1];
+      for (const p of path) {
+        const s = this.project(p, b);
+        if (prev[2] > 0 && s[2] > 0) { ctx.moveTo(prev[0], prev[1]); ctx.lineTo(s[0], s[1]); }
+        prev = s;
+      }
+    });
+    ctx.stroke();
+  }
+
+  // A show's formation at the scrubbed time: hollow rings where the drones will be.
+  drawGhosts(b) {
+    const ctx = this.ctx;
+    ctx.strokeStyle = "#e5c07b"; ctx.lineWidth = 1.5; ctx.beginPath();
+    for (const g of this.ghosts) {
+      const s = this.project(g, b);
+      if (s[2] <= 0) continue;
+      const r = Math.max(3, (0.14 * this.focal) / s[2]);
+      ctx.moveTo(s[0] + r, s[1]); ctx.arc(s[0], s[1], r, 0, 2 * Math.PI);
     }
     ctx.stroke();
   }
