@@ -51,28 +51,42 @@ def measure(spec: Any, options: dict[str, Any], out: Path) -> dict[str, Any]:
     wall = time.perf_counter() - began
     n = len(result.rows)
     work = sum(row.get("wall_s") or 0.0 for row in result.rows)
+    cpu = sum(row.get("cpu_s") or 0.0 for row in result.rows)
     steady = (n - 1) / (stamps[-1] - stamps[0]) * 60 if n > 1 and stamps[-1] > stamps[0] \
         else None
     lanes = options.get("workers", 1)
     return {"episodes": n, "wall_s": wall, "episodes_per_min": n / wall * 60,
-            "steady_epm": steady, "episode_work_s": work / n,
+            "steady_epm": steady, "episode_work_s": work / n, "episode_cpu_s": cpu / n,
             "startup_s": stamps[0] - began - first_work[0] if stamps else None,
             "overhead_per_episode_s": max(0.0, (wall * lanes - work) / n),
             "load_before": load_before, "load_after": os.getloadavg()[0],
             "rows": result.rows}
 
 
-def bench(name: str, spec: Any, root: Path) -> dict[str, Any]:
-    """One sweep three ways; identical-rows check and the 2-worker speedup."""
-    runs = {label: measure(spec, options, root / f"{name}-{index}")
-            for index, (label, options) in enumerate(WAYS)}
-    reference = [identity(row) for row in runs["1 worker"]["rows"]]
-    identical = all([identity(r) for r in run["rows"]] == reference for run in runs.values())
-    for run in runs.values():
-        del run["rows"]
-    return {"sweep": name, "identical_rows": identical, "runs": runs,
-            "speedup_2_workers": runs["1 worker"]["wall_s"] / runs["2 workers"]["wall_s"],
-            "speedup_ray": runs["1 worker"]["wall_s"] / runs["ray (2 CPUs)"]["wall_s"]}
+def bench(name: str, spec: Any, root: Path, repeat: int = 1,
+          ways: tuple[tuple[str, dict[str, Any]], ...] = WAYS) -> dict[str, Any]:
+    """One sweep three ways, ``repeat`` rounds taken in turn (1 worker, 2, Ray, 1, 2, ...)
+    so a burst of other people's load hits every way alike; each way's fastest round is
+    kept. Identical-rows check over every round; the 2-worker and Ray speedups."""
+    rounds: dict[str, list[dict[str, Any]]] = {label: [] for label, _ in ways}
+    for r in range(repeat):
+        for index, (label, options) in enumerate(ways):
+            rounds[label].append(measure(spec, options, root / f"{name}-{r}-{index}"))
+    reference = [identity(row) for row in rounds["1 worker"][0]["rows"]]
+    identical = all([identity(row) for row in run["rows"]] == reference
+                    for runs in rounds.values() for run in runs)
+    best = {}
+    for label, runs in rounds.items():
+        best[label] = min(runs, key=lambda run: run["wall_s"])
+        best[label]["all_wall_s"] = [run["wall_s"] for run in runs]
+        for run in runs:
+            run.pop("rows", None)
+    one = best["1 worker"]["wall_s"]
+    return {"sweep": name, "identical_rows": identical, "runs": best,
+            "speedup_2_workers": one / best["2 workers"]["wall_s"] if "2 workers" in best
+            else None,
+            "speedup_ray": one / best["ray (2 CPUs)"]["wall_s"] if "ray (2 CPUs)" in best
+            else None}
 
 
 def spin(_: int) -> float:
@@ -104,16 +118,19 @@ def machine_parallelism() -> dict[str, float]:
 def table(results: list[dict[str, Any]]) -> str:
     """The report as a plain-text table."""
     lines = [f"{'sweep':8} {'way':13} {'eps':>4} {'wall s':>7} {'ep/min':>7} {'steady':>7} "
-             f"{'work s':>7} {'ovh s/ep':>8} {'load':>9}"]
+             f"{'work s':>7} {'cpu s':>6} {'ovh s/ep':>8} {'load':>9}"]
     for result in results:
         for label, run in result["runs"].items():
             steady = f"{run['steady_epm']:7.1f}" if run["steady_epm"] else f"{'—':>7}"
             lines.append(f"{result['sweep']:8} {label:13} {run['episodes']:4d} "
                          f"{run['wall_s']:7.1f} {run['episodes_per_min']:7.1f} {steady} "
-                         f"{run['episode_work_s']:7.3f} {run['overhead_per_episode_s']:8.3f} "
+                         f"{run['episode_work_s']:7.3f} {run['episode_cpu_s']:6.3f} "
+                         f"{run['overhead_per_episode_s']:8.3f} "
                          f"{run['load_before']:4.1f}>{run['load_after']:<4.1f}")
-        lines.append(f"{'':8} identical rows: {result['identical_rows']} · 2 workers "
-                     f"{result['speedup_2_workers']:.2f}x, ray {result['speedup_ray']:.2f}x "
+        speedups = ", ".join(f"{way} {result[key]:.2f}x" for way, key in
+                             (("2 workers", "speedup_2_workers"), ("ray", "speedup_ray"))
+                             if result[key] is not None)
+        lines.append(f"{'':8} identical rows: {result['identical_rows']} · {speedups} "
                      "faster than 1 worker (wall, startup included)")
     return "\n".join(lines)
 
@@ -123,6 +140,10 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--sweeps", default="example,long,tiny",
                         help="comma-separated: example, long, tiny")
+    parser.add_argument("--ways", default="1,2,ray",
+                        help="comma-separated: 1 (worker), 2 (workers), ray; 1 is always run")
+    parser.add_argument("--repeat", type=int, default=2,
+                        help="rounds per way, taken in turn; the fastest is kept (default 2)")
     parser.add_argument("--json", metavar="PATH", help="write the report here")
     args = parser.parse_args()
     specs = {"example": lambda: load_sweep(HERE / "sweep_example.toml"),
@@ -130,8 +151,13 @@ def main() -> None:
              "tiny": lambda: sweep_from_dict(TINY, "tiny")}
     ceiling = machine_parallelism()
     with tempfile.TemporaryDirectory() as root:
-        results = [bench(name, specs[name](), Path(root)) for name in args.sweeps.split(",")]
-    report = {"cpus": os.cpu_count(), "machine_parallelism": ceiling, "results": results}
+        chosen = {"1", *args.ways.split(",")}
+        ways = tuple(way for way, key in zip(WAYS, ("1", "2", "ray"), strict=True)
+                     if key in chosen)
+        results = [bench(name, specs[name](), Path(root), args.repeat, ways)
+                   for name in args.sweeps.split(",")]
+    report = {"cpus": os.cpu_count(), "repeat": args.repeat, "machine_parallelism": ceiling,
+              "load_end": os.getloadavg(), "results": results}
     print(f"machine: {os.cpu_count()} CPUs; 2 processes of pure CPU work ran "
           f"{ceiling['speedup']:.2f}x faster than 1 (load {ceiling['load']:.1f})")
     print(table(results))

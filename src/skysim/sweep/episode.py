@@ -19,8 +19,8 @@ import numpy as np
 
 from skysim.sweep.spec import Episode
 
-TIMING_FIELDS = ("wall_s", "planner_latency_s", "planner_latencies_s", "filter_ms.*",
-                 "segments.*.latency_s")
+TIMING_FIELDS = ("wall_s", "cpu_s", "planner_latency_s", "planner_latencies_s",
+                 "filter_ms.*", "segments.*.latency_s")
 """Columns (fnmatch patterns) measured on the wall clock: they differ from run to run and
 are left out when rows are compared (`identity`). Everything else is deterministic."""
 STATUSES = ("converged", "not_converged", "rejected", "failed", "error")
@@ -33,8 +33,9 @@ def run_episode(episode: Episode, report_dir: str | None = None) -> dict[str, An
     """Fly ``episode`` and return its row: the axes, ``key``, ``episode`` (index),
     ``status``, ``error``, every metrics.json field flattened (`flatten`),
     ``arrived_fraction`` (share of drones within the goal tolerance at the end, flown
-    episodes only) and ``wall_s``."""
-    began = time.perf_counter()
+    episodes only), ``wall_s`` and ``cpu_s`` (this process's CPU time: below wall_s when
+    other work shares the core)."""
+    began, cpu = time.perf_counter(), time.process_time()
     row: dict[str, Any] = {"episode": episode.index, "key": episode.key, **episode.axes}
     try:
         metrics, arrived = _fly(episode, report_dir)
@@ -46,6 +47,7 @@ def run_episode(episode: Episode, report_dir: str | None = None) -> dict[str, An
     except Exception as failure:  # noqa: BLE001  (a row, never a lost episode)
         row.update(status="error", error=describe_error(failure))
     row["wall_s"] = time.perf_counter() - began
+    row["cpu_s"] = time.process_time() - cpu
     return row
 
 

@@ -18,7 +18,7 @@ from typing import Any
 from skysim.sweep.spec import AXES
 
 JOURNAL = "journal.jsonl"
-LAST_COLUMNS = ("status", "error", "wall_s", "key")
+LAST_COLUMNS = ("status", "error", "wall_s", "cpu_s", "key")
 
 
 class Journal:
