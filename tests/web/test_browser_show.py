@@ -60,6 +60,21 @@ def test_a_user_plays_pauses_scrubs_and_finishes_a_show(page, tmp_path):
     page.wait_for_timeout(800)  # ~3 s simulated at 4x
     assert _show(page)["t"] == paused_t and page.is_visible("#show-play")
 
+    _scrub(page, tmp_path)
+    page.click("#show-play")
+    page.wait_for_function("window.skysim.show.status === 'done'", timeout=90_000)
+    assert page.inner_text("#show-state").startswith("done: 3 scenes")
+    duration = get_json(page.url + "api/show")["duration_s"]
+    last = np.array(get_json(page.url + f"api/show/preview?t={duration}")["positions"])
+    page.wait_for_timeout(500)
+    final = np.array(get_json(page.url + "api/state")["positions"])
+    assert np.linalg.norm(final - last, axis=1).max() < 0.1  # the last scene reached
+    assert np.linalg.norm(final - np.array(before), axis=1).max() > 1.0
+
+
+def _scrub(page, tmp_path) -> None:
+    """Drag the scrubber to `SCRUB_S`: the clock moves there, ghosts show the formation
+    there, and no drone moves."""
     held = np.array(get_json(page.url + "api/state")["positions"])
     page.eval_on_selector("#show-scrub", """(e, t) => { e.value = String(t);
         e.dispatchEvent(new Event('input')); e.dispatchEvent(new Event('change')); }""",
@@ -71,13 +86,3 @@ def test_a_user_plays_pauses_scrubs_and_finishes_a_show(page, tmp_path):
     np.testing.assert_allclose(now, held, atol=0.05)  # scrubbing flies nothing
     assert np.linalg.norm(ghosts - held, axis=1).max() > 1.0
     page.screenshot(path=str(artifacts(tmp_path) / "ground-station-show-scrub.png"))
-
-    page.click("#show-play")
-    page.wait_for_function("window.skysim.show.status === 'done'", timeout=90_000)
-    assert page.inner_text("#show-state").startswith("done: 3 scenes")
-    duration = get_json(page.url + "api/show")["duration_s"]
-    last = np.array(get_json(page.url + f"api/show/preview?t={duration}")["positions"])
-    page.wait_for_timeout(500)
-    final = np.array(get_json(page.url + "api/state")["positions"])
-    assert np.linalg.norm(final - last, axis=1).max() < 0.1  # the last scene reached
-    assert np.linalg.norm(final - np.array(before), axis=1).max() > 1.0

@@ -161,13 +161,9 @@ def preview(live: LiveSession, t: float | None) -> dict[str, Any]:
         if t is not None and not math.isfinite(t):
             raise InvalidInput("t must be a finite number of seconds")
         at = player.t if t is None else float(np.clip(t, 0.0, player.duration_s))
-        positions = player.reference(at)
-        clock, player.t = player.t, at
-        ahead = player.ahead(AHEAD_POINTS)
-        player.t = clock
         return {"t": at, "scene": player.scene_at(at), "duration_s": player.duration_s,
-                "positions": np.round(positions, 3).tolist(),
-                "ahead": np.round(ahead, 3).tolist()}
+                "positions": np.round(player.reference(at), 3).tolist(),
+                "ahead": np.round(player.ahead(AHEAD_POINTS, at), 3).tolist()}
 
 
 def frame_fields(live: LiveSession) -> dict[str, Any]:

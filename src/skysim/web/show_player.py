@@ -150,9 +150,11 @@ class ShowPlayer:
             return self.reference(self.duration_s)
         return lead_goals(reference, dt, kp)[0]
 
-    def ahead(self, points: int) -> np.ndarray:
-        """Each drone's planned path over the next `AHEAD_S` s: (N, points, 3) m."""
-        times = self.t + np.linspace(AHEAD_S / points, AHEAD_S, points)
+    def ahead(self, points: int, at: float | None = None) -> np.ndarray:
+        """Each drone's planned path over the `AHEAD_S` s after ``at`` s (default: the
+        clock): (N, points, 3) m."""
+        start = self.t if at is None else at
+        times = start + np.linspace(AHEAD_S / points, AHEAD_S, points)
         return np.swapaxes(self.plan.timeline.sample(np.minimum(times, self.duration_s))[0],
                            0, 1)
 

@@ -34,10 +34,20 @@ class SeekIn(BaseModel):
     t: float
 
 
+_BODY = {"requestBody": {"content": {
+    "application/toml": {"schema": {"type": "string"}},
+    "application/json": {"schema": {"type": "object", "properties": {
+        "command": {"type": "string"}, "example": {"type": "string"}}}}}}}
+
+
 def add_show_routes(app: FastAPI, live: LiveSession) -> None:
     """Register the /api/show routes on ``app``."""
+    _add_load_routes(app, live)
+    _add_player_routes(app, live)
 
-    @app.post("/api/show", responses=_ERRORS)
+
+def _add_load_routes(app: FastAPI, live: LiveSession) -> None:
+    @app.post("/api/show", responses=_ERRORS, openapi_extra=_BODY)
     async def load(request: Request, name: str = "uploaded show") -> Any:
         """Load a show (TOML body, or JSON command / example): planned and validated."""
         body = await request.body()
@@ -59,6 +69,8 @@ def add_show_routes(app: FastAPI, live: LiveSession) -> None:
         """The loaded show: its validation report and the player's state."""
         return _answer(lambda: show_api.info(live))
 
+
+def _add_player_routes(app: FastAPI, live: LiveSession) -> None:
     @app.post("/api/show/play", responses=_ERRORS)
     def play() -> Any:
         """Play or resume (rejoining the show's positions first)."""
