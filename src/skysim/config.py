@@ -151,11 +151,13 @@ class VoiceParams:
     """Spoken commands (``skysim plan|run --audio``, ``skysim listen``, the ground station).
 
     base_url/model: the ``openai`` transcriber's server ("" = OpenAI, whisper-1); its key
-    comes from ``OPENAI_API_KEY`` only, never from configuration.
+    comes from ``OPENAI_API_KEY`` only, never from configuration. For ``whisper``, model is
+    a local CTranslate2 model directory ("" = the bundled tiny.en).
     """
 
     transcriber: str = "pocketsphinx"
-    """Registry name (``skysim.voice.TRANSCRIBERS``): pocketsphinx (offline) or openai."""
+    """Registry name (``skysim.voice.TRANSCRIBERS``): pocketsphinx or whisper (offline), or
+    openai."""
     min_confidence: float = 0.5
     """A transcript less sure than this (0..1) is shown with "did you mean" and not flown."""
     max_seconds: float = 30.0

@@ -125,3 +125,17 @@ def test_an_unrelated_sentence_is_not_flown(sentence):
     audio, rate = decode_wav(speak(sentence, "en-us", 160))
     heard = cached_transcriber(WHISPER).transcribe(audio, rate)
     assert not _flown(heard.text, heard.confidence), heard
+
+
+def test_whisper_hears_a_held_out_accent_better_than_it_was_and_flies_nothing_wrong():
+    """Measured 10 of the paper's 13 commands (bench, en-gb-scotland@190 clean); pocketsphinx
+    flies a third of that voice's commands. Below 90 %: see docs/voice.md."""
+    from skysim.bench.voice import COMMANDS, HELD_OUT, run_one
+
+    assert "en-gb-scotland@190" in HELD_OUT
+    rows = [run_one(typed, n, "en-gb-scotland", 190, None, WHISPER)
+            for category, typed, n in COMMANDS if category == "paper"]
+    failures = [(r["spoken"], r["transcript"], r["confidence"]) for r in rows
+                if not r["correct"]]
+    assert sum(r["correct"] for r in rows) >= 9, failures
+    assert not any(r["wrong_flown"] for r in rows), failures

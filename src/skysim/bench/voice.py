@@ -112,23 +112,25 @@ def _stats(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
     n = len(rows)
     long = [r for r in rows if r["duration_s"] >= 2.0] or list(rows)
     latency_4s = sorted(4.0 * r["latency_s"] / max(r["duration_s"], 1e-9) for r in long)
+    cpu_4s = sorted(4.0 * r["cpu_s"] / max(r["duration_s"], 1e-9) for r in long)
     return {"total": n, "wer": round(sum(r["wer"] for r in rows) / n, 4),
             "accuracy": round(sum(r["correct"] for r in rows) / n, 4),
             "wrong_flown": sum(r["wrong_flown"] for r in rows),
             "latency_s_mean": round(sum(r["latency_s"] for r in rows) / n, 4),
-            "latency_4s_utterance_s": round(latency_4s[len(latency_4s) // 2], 4)}
+            "latency_4s_utterance_s": round(latency_4s[len(latency_4s) // 2], 4),
+            "cpu_4s_utterance_s": round(cpu_4s[len(cpu_4s) // 2], 4)}
 
 
 def format_table(report: dict[str, Any], failures: bool = False) -> str:
     """One line per voice/speed/noise group, the overall and held-out lines, failures."""
     head = (f"{'voice':<16}{'wpm':>5}{'noise':>8}{'WER %':>8}{'acc %':>8}{'wrong':>7}"
-            f"{'lat s':>7}{'4 s utt':>9}")
+            f"{'lat s':>7}{'4 s utt':>9}{'cpu 4 s':>9}")
     lines = [head, "-" * len(head)]
 
     def line(name: str, wpm: str, noise: str, s: dict[str, Any]) -> str:
         return (f"{name:<16}{wpm:>5}{noise:>8}{100 * s['wer']:>8.1f}{100 * s['accuracy']:>8.1f}"
                 f"{s['wrong_flown']:>7}{s['latency_s_mean']:>7.2f}"
-                f"{s['latency_4s_utterance_s']:>9.2f}")
+                f"{s['latency_4s_utterance_s']:>9.2f}{s['cpu_4s_utterance_s']:>9.2f}")
 
     for r in report["results"]:
         noise = "clean" if r["snr_db"] is None else f"{r['snr_db']:g} dB"
@@ -137,8 +139,8 @@ def format_table(report: dict[str, Any], failures: bool = False) -> str:
     lines.append(line("overall", "", "", report["overall"]))
     if report["held_out"]:
         lines.append(line("held out", "", "", report["held_out"]))
-    lines.append("* tuned on; wrong: flown with other goals than typed; 4 s utt: median "
-                 "latency of utterances >= 2 s, scaled to 4 s")
+    lines.append("* tuned on; wrong: flown with other goals than typed; 4 s utt / cpu 4 s: "
+                 "median wall / CPU time of utterances >= 2 s, scaled to 4 s")
     if failures:
         lines += [f"  {r['voice']}@{r['wpm']} {r['snr_db']}: {r['spoken']!r} -> "
                   f"{r['transcript']!r} ({r['confidence']:.2f})"

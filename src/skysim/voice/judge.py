@@ -28,7 +28,8 @@ def edit_distance(a: Sequence[str], b: Sequence[str]) -> int:
 def word_error_rate(reference: str, hypothesis: str) -> float:
     """Word edits / reference words (0 = perfect; may exceed 1)."""
     ref = reference.lower().split()
-    return edit_distance(ref, hypothesis.lower().split()) / max(len(ref), 1)
+    hyp = hypothesis.lower().replace("?", " ").split()  # whisper keeps a question's "?"
+    return edit_distance(ref, hyp) / max(len(ref), 1)
 
 
 @functools.cache

@@ -17,9 +17,12 @@ from collections.abc import Sequence
 from skysim.voice.spoken import spell_out
 
 PROMPT = ("Form a circle of radius 3 meters at a height of 2 meters, centered at zero. "
-          "Form a 5 by 6 grid, a sphere, a 3D cube, a triangle. Rotate 90 degrees.")
+          "Form a 5 by 6 grid, a sphere, a triangle.")
 """``initial_prompt``: the planner's own phrasing, shapes and units, as text Whisper has
-"heard before" the command. Measured in ``docs/voice.md``."""
+"heard before" the command (held-out accuracy 10-48 % without it, 43-62 % with it). No
+short whole command in it: with "a 3D cube. Rotate 90 degrees." in the prompt, "form a
+christmas tree" came out as "form a three d cube" and "rotate ninety degrees clockwise" as
+"rotate ninety degrees", both flown. Measured in ``docs/voice.md``."""
 LOGPROB_SURE = -0.3
 """Mean token log-probability (nats) at and above which a segment counts fully sure."""
 LOGPROB_LOST = -1.0
