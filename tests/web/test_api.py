@@ -7,7 +7,7 @@ import time
 import zipfile
 
 import pytest
-from conftest import CIRCLE
+from web_support import CIRCLE
 
 pytest.importorskip("fastapi")
 pytest.importorskip("httpx")

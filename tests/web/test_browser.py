@@ -25,7 +25,7 @@ from browser_support import (
     serve,
     wait_until_up,
 )
-from conftest import CIRCLE, FAKE_READ_BACK, REFUSED, gated_planner
+from web_support import CIRCLE, FAKE_READ_BACK, REFUSED, gated_planner
 
 
 @pytest.fixture

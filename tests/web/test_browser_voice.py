@@ -14,7 +14,7 @@ import wave
 
 import pytest
 from browser_support import artifacts, get_json, need_browser, open_page, serve
-from conftest import SPOKEN_CIRCLE, speech
+from web_support import SPOKEN_CIRCLE, speech
 
 PAD_S = (0.6, 1.5)
 """Silence before and after the command in the fake microphone's file, s."""

@@ -6,7 +6,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import CIRCLE, FAKE_READ_BACK, REFUSED, FakeLocal, gated_planner, step_until
+from web_support import CIRCLE, FAKE_READ_BACK, REFUSED, FakeLocal, gated_planner, step_until
 
 from skysim.config import Config
 from skysim.errors import InvalidInput

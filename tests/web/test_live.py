@@ -4,7 +4,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import CIRCLE, step_until
+from web_support import CIRCLE, step_until
 
 from skysim.config import Config
 from skysim.errors import InvalidInput, UnknownName

@@ -2,7 +2,7 @@
 held (its motion shows in the swarm), pauses with the loop, and a newer command ends it."""
 
 import numpy as np
-from conftest import step_until
+from web_support import step_until
 
 from skysim.config import ApfParams, Config
 from skysim.web.live import LiveSession

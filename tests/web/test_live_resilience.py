@@ -8,7 +8,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import tick_stamps, wait_until
+from web_support import tick_stamps, wait_until
 
 from skysim.config import Config
 from skysim.planners.base import PLANNERS
@@ -78,7 +78,10 @@ def test_the_loop_ticks_while_a_new_planner_is_built(slow_planner):
         live.close()
 
 
+@pytest.mark.solo
 def test_assigning_a_thousand_drones_never_delays_a_tick():
+    """Solo (after the parallel suite): a 1000-drone loop at 20 Hz and the assignment in
+    the planning thread want both cores' worth of time slices to hold 3 ticks."""
     live = LiveSession(Config(), 1000)
     try:
         live.start()

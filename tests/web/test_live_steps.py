@@ -4,7 +4,7 @@ the drones are when the one before it ends (converged, stalled or past its time 
 from dataclasses import replace
 
 import numpy as np
-from conftest import step_until
+from web_support import step_until
 
 from skysim.config import Config
 from skysim.errors import PlanRejected

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import step_until
 from fastapi.testclient import TestClient
+from web_support import step_until
 
 from skysim.config import ApfParams, Config
 from skysim.web.app import create_app

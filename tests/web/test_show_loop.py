@@ -10,8 +10,8 @@ import time
 from pathlib import Path
 
 import numpy as np
-from conftest import tick_stamps, wait_until
 from fastapi.testclient import TestClient
+from web_support import tick_stamps, wait_until
 
 from skysim.config import Config
 from skysim.web.app import create_app

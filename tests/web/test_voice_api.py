@@ -12,8 +12,8 @@ import wave
 
 import numpy as np
 import pytest
-from conftest import SPOKEN_CIRCLE, speech, tick_stamps, wait_until
 from fastapi.testclient import TestClient
+from web_support import SPOKEN_CIRCLE, speech, tick_stamps, wait_until
 
 from skysim.config import Config
 from skysim.web.app import create_app
