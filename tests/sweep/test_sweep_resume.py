@@ -56,7 +56,7 @@ def test_resume_after_sigkill(tmp_path):
     every = [episode.key for episode in spec.episodes()]
     before, workers = start_and_kill(sweep, out, after=3)
     assert 3 <= len(before) < len(every)
-    assert workers  # the pool worker (and multiprocessing's resource tracker)
+    assert len(workers) >= 2  # the fork server and the pool's worker (and resource tracker)
     assert gone(workers, within_s=10), "a worker outlived its killed driver"
     assert not (out / "results.csv").exists()
     with (out / JOURNAL).open("a", encoding="utf-8") as journal:
@@ -73,12 +73,19 @@ def test_resume_after_sigkill(tmp_path):
 
 
 def children(pid: int) -> list[int]:
-    """The live processes whose parent is ``pid``."""
-    found = []
+    """The live descendants of ``pid`` (the fork server, the resource tracker, the pool's
+    workers)."""
+    parents = {}
     for name in filter(str.isdigit, os.listdir("/proc")):
         fields = _stat(int(name))
-        if fields and int(fields[1]) == pid and fields[0] != "Z":
-            found.append(int(name))
+        if fields and fields[0] != "Z":
+            parents[int(name)] = int(fields[1])
+    found, frontier = [], [pid]
+    while frontier:
+        parent = frontier.pop()
+        kids = [child for child, of in parents.items() if of == parent]
+        found += kids
+        frontier += kids
     return found
 
 

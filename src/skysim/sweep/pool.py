@@ -1,9 +1,11 @@
 """Run episodes in a local process pool and hand back each row as it finishes.
 
-Processes are started with ``spawn`` (a clean interpreter each: no state inherited from the
-driver) and single-threaded BLAS (`SINGLE_THREAD_ENV`), so K workers use K cores and an
-episode computes the same numbers wherever it runs. A worker whose driver dies (SIGKILL)
-exits within a second instead of flying on for nobody; Ctrl-C is the driver's alone.
+Processes are started by a ``forkserver`` (a clean interpreter that imported SkySim once,
+`PRELOAD`, with single-threaded BLAS, `SINGLE_THREAD_ENV`): workers inherit nothing from the
+driver, come up in milliseconds instead of each importing numpy and scipy again, K of them
+use K cores, and an episode computes the same numbers wherever it runs. A worker whose
+driver dies (SIGKILL) exits within a second instead of flying on for nobody; Ctrl-C is the
+driver's alone.
 """
 
 from __future__ import annotations
@@ -25,6 +27,8 @@ from skysim.sweep.spec import Episode
 SINGLE_THREAD_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
                      "MKL_NUM_THREADS": "1", "NUMEXPR_NUM_THREADS": "1"}
 """Set in every worker: one core per episode (Ray sets these per task as well)."""
+PRELOAD = ["skysim.sweep.episode", "skysim.run", "skysim.plugins"]
+"""Imported once by the fork server, before it forks any worker."""
 
 
 def schedule(episodes: Sequence[Episode]) -> list[Episode]:
@@ -38,7 +42,8 @@ def pool_rows(episodes: Sequence[Episode], workers: int,
     """Each episode's row, in the order they finish, from ``workers`` processes."""
     if not episodes:
         return
-    context = multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(PRELOAD)
     with single_threaded():
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=context,
                                    initializer=_init_worker, initargs=(os.getpid(),))
@@ -83,20 +88,35 @@ def single_threaded() -> Iterator[None]:
 
 
 def _init_worker(driver_pid: int) -> None:
-    """Warm the imports, leave Ctrl-C to the driver (an interrupted flight must never be
-    journaled as a finished one), and exit when the driver is gone."""
+    """Register the plugins, leave Ctrl-C to the driver (an interrupted flight must never be
+    journaled as a finished one), and exit when the driver is gone. (The fork server cannot
+    tell: every worker holds its keep-alive pipe, so it outlives the driver as long as they
+    do; the driver is watched directly.)"""
     import signal
 
     from skysim.plugins import load_plugins
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    from skysim.run import fly  # noqa: F401  (imported once, before the first episode)
-
     load_plugins()
     threading.Thread(target=_watch_driver, args=(driver_pid,), daemon=True).start()
 
 
 def _watch_driver(driver_pid: int) -> None:
-    while os.getppid() == driver_pid:
+    while driver_alive(driver_pid):
         time.sleep(0.5)
     os._exit(1)
+
+
+def driver_alive(pid: int) -> bool:
+    """True while process ``pid`` runs (a zombie, killed but not yet reaped, does not)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    try:
+        with open(f"/proc/{pid}/stat", encoding="ascii") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError:  # no /proc (not Linux): kill(pid, 0) said it exists
+        return True
