@@ -115,6 +115,22 @@ def machine_parallelism() -> dict[str, float]:
             "load": os.getloadavg()[0]}
 
 
+def warm_fork_server() -> float:
+    """Start the pool's fork server (SkySim preloaded) before timing anything, so the first
+    way measured does not carry its one-time start (about 0.7 s, paid once per `skysim
+    sweep` whatever the worker count); its start time, s."""
+    import multiprocessing
+    from multiprocessing import forkserver
+
+    from skysim.sweep.pool import PRELOAD, single_threaded
+
+    began = time.perf_counter()
+    multiprocessing.get_context("forkserver").set_forkserver_preload(PRELOAD)
+    with single_threaded():
+        forkserver.ensure_running()
+    return time.perf_counter() - began
+
+
 def table(results: list[dict[str, Any]]) -> str:
     """The report as a plain-text table."""
     lines = [f"{'sweep':8} {'way':13} {'eps':>4} {'wall s':>7} {'ep/min':>7} {'steady':>7} "
@@ -150,6 +166,7 @@ def main() -> None:
              "long": lambda: sweep_from_dict(LONG, "long"),
              "tiny": lambda: sweep_from_dict(TINY, "tiny")}
     ceiling = machine_parallelism()
+    fork_server_s = warm_fork_server()
     with tempfile.TemporaryDirectory() as root:
         chosen = {"1", *args.ways.split(",")}
         ways = tuple(way for way, key in zip(WAYS, ("1", "2", "ray"), strict=True)
@@ -157,6 +174,7 @@ def main() -> None:
         results = [bench(name, specs[name](), Path(root), args.repeat, ways)
                    for name in args.sweeps.split(",")]
     report = {"cpus": os.cpu_count(), "repeat": args.repeat, "machine_parallelism": ceiling,
+              "fork_server_start_s": fork_server_s,
               "load_end": os.getloadavg(), "results": results}
     print(f"machine: {os.cpu_count()} CPUs; 2 processes of pure CPU work ran "
           f"{ceiling['speedup']:.2f}x faster than 1 (load {ceiling['load']:.1f})")
