@@ -118,7 +118,8 @@ def machine_parallelism() -> dict[str, float]:
 def warm_fork_server() -> float:
     """Start the pool's fork server (SkySim preloaded) before timing anything, so the first
     way measured does not carry its one-time start (about 0.7 s, paid once per `skysim
-    sweep` whatever the worker count); its start time, s."""
+    sweep` whatever the worker count); the time to ask for it, s (it imports SkySim in the
+    background)."""
     import multiprocessing
     from multiprocessing import forkserver
 
@@ -165,8 +166,8 @@ def main() -> None:
     specs = {"example": lambda: load_sweep(HERE / "sweep_example.toml"),
              "long": lambda: sweep_from_dict(LONG, "long"),
              "tiny": lambda: sweep_from_dict(TINY, "tiny")}
+    fork_server_s = warm_fork_server()  # imports in the background during the probe
     ceiling = machine_parallelism()
-    fork_server_s = warm_fork_server()
     with tempfile.TemporaryDirectory() as root:
         chosen = {"1", *args.ways.split(",")}
         ways = tuple(way for way, key in zip(WAYS, ("1", "2", "ray"), strict=True)
