@@ -152,7 +152,7 @@ class VoiceParams:
 
     base_url/model: the ``openai`` transcriber's server ("" = OpenAI, whisper-1); its key
     comes from ``OPENAI_API_KEY`` only, never from configuration. For ``whisper``, model is
-    a local CTranslate2 model directory ("" = the bundled tiny.en).
+    a local CTranslate2 model directory ("" = the wheel model named by whisper_model).
     """
 
     transcriber: str = "pocketsphinx"
@@ -163,6 +163,12 @@ class VoiceParams:
     max_seconds: float = 30.0
     """Longest audio accepted, s."""
     model: str = ""
+    whisper_model: str = "tiny.en"
+    """The ``whisper`` transcriber's model from its wheel: tiny.en or base (multilingual,
+    decoded as English); ignored when model names a directory."""
+    n_best: int = 1
+    """``whisper``: hypotheses kept from its beam (1..5); above 1, a transcript the offline
+    planner refuses may be replaced by a close alternative it understands."""
     base_url: str = ""
     timeout_s: float = 30.0
     """Per-request time limit of a transcription server, s."""
@@ -174,6 +180,11 @@ class VoiceParams:
         if not (math.isfinite(self.min_confidence) and 0.0 <= self.min_confidence <= 1.0):
             raise ConfigError(f"voice.min_confidence must lie in [0, 1], got "
                               f"{self.min_confidence!r}")
+        if self.whisper_model not in ("tiny.en", "base"):
+            raise ConfigError(f"voice.whisper_model must be tiny.en or base, got "
+                              f"{self.whisper_model!r}")
+        if self.n_best not in range(1, 6):
+            raise ConfigError(f"voice.n_best must be 1..5, got {self.n_best!r}")
         if not self.max_seconds <= 600.0:
             raise ConfigError(f"voice.max_seconds must be <= 600, got {self.max_seconds!r}")
         for name in ("max_seconds", "timeout_s"):

@@ -176,12 +176,20 @@ def main(argv: Sequence[str] | None = None, prog: str = "bench_voice") -> int:
                         help="espeak-ng VOICE@WPM list (default: tuned and held-out voices)")
     parser.add_argument("--noise", default="clean,20", help="clean and/or SNR values, dB")
     parser.add_argument("--transcriber", help="transcriber name (default: [voice] config)")
+    parser.add_argument("--whisper-model", choices=("tiny.en", "base"),
+                        help="the whisper transcriber's model (default: [voice] whisper_model)")
+    parser.add_argument("--n-best", type=int, help="whisper: hypotheses the planner may pick "
+                        "from (default: [voice] n_best)")
     parser.add_argument("--failures", action="store_true", help="list each failing case")
     add_json_option(parser)
     args = parser.parse_args(argv)
     config = Config()
     if args.transcriber:
         config = replace(config, voice=replace(config.voice, transcriber=args.transcriber))
+    if args.whisper_model:
+        config = replace(config, voice=replace(config.voice, whisper_model=args.whisper_model))
+    if args.n_best:
+        config = replace(config, voice=replace(config.voice, n_best=args.n_best))
     report = run_voice_bench(parse_voices(args.voices), _noise(args.noise), config.validate(),
                              report=progress)
     written = emit_report(report, format_table(report, args.failures), args.json)

@@ -23,6 +23,13 @@ PROMPT = ("Form a circle of radius 3 meters at a height of 2 meters, centered at
 short whole command in it: with "a 3D cube. Rotate 90 degrees." in the prompt, "form a
 christmas tree" came out as "form a three d cube" and "rotate ninety degrees clockwise" as
 "rotate ninety degrees", both flown. Measured in ``docs/voice.md``."""
+BASE_PROMPT = ("All drones form a circle of radius 3 meters at a height of 2 meters, centered "
+               "at zero. Form a 5 by 6 grid, a sphere with a radius of 2 meters, a hexagon, a "
+               "triangle. Drones converge, move forward, rotate clockwise.")
+"""The prompt for Whisper base: `PROMPT` with the planner words base mishears without them
+("all drones" -> "all loans", "hexagon" -> "hex and a", "converge" -> "can merge"). Chosen on
+the tuned voices, clean, with ``n_best = 5``: 78.6 % -> 90.5 % right, none flown wrong."""
+PROMPTS = {"tiny.en": PROMPT, "base": BASE_PROMPT}
 LOGPROB_SURE = -0.3
 """Mean token log-probability (nats) at and above which a segment counts fully sure."""
 LOGPROB_LOST = -1.0
