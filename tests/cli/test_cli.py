@@ -163,3 +163,18 @@ def test_plan_takes_the_speed_limit_from_the_config_as_run_does(tmp_path, capsys
     assert main(["plan", command, "--drones", "10", "--config", str(fast)]) == 0, \
         capsys.readouterr()
     assert "rotate" in capsys.readouterr().out.lower()
+
+
+def test_a_reader_that_goes_away_ends_the_output_quietly():
+    """`skysim plan ... | head -1`: no traceback, the status of a SIGPIPE'd process."""
+    import subprocess
+    import sys
+
+    process = subprocess.Popen([sys.executable, "-m", "skysim", "plan", "form a circle",
+                                "--drones", "2000"], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE)
+    first = process.stdout.readline()
+    process.stdout.close()  # the reader goes away after one line
+    _, err = process.communicate(timeout=60)
+    assert first.startswith(b"planned 2000 goals")
+    assert err == b"" and process.returncode == 141
