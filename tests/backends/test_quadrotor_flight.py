@@ -15,9 +15,9 @@ from skysim.backends.base import BACKENDS
 from skysim.backends.quadrotor import make_quadrotor_backend
 from skysim.backends.quadrotor.controller import tilt_deg
 from skysim.config import Config
+from skysim.config.quadrotor import QuadrotorParams
 from skysim.errors import BackendUnavailable
 from skysim.plugins import load_plugins
-from skysim.quadrotor_params import QuadrotorParams
 
 START = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 1.0]])
 

@@ -12,8 +12,8 @@ from skysim.backends.quadrotor import controller as ctl
 from skysim.backends.quadrotor import disturbances as dist
 from skysim.backends.quadrotor.airframe import AIRFRAME_DIR, GRAVITY_MPS2, load_airframe
 from skysim.config import config_from_dict
+from skysim.config.quadrotor import AIRFRAMES, QuadrotorParams
 from skysim.errors import ConfigError
-from skysim.quadrotor_params import AIRFRAMES, QuadrotorParams
 
 LEVEL = np.eye(3).reshape(9, 1)  # one drone, component-major (9, N)
 

@@ -10,8 +10,8 @@ from llm_wire import WireServer
 from skysim.bench.planner import format_table, main, run_planner_bench
 from skysim.cli import main as skysim_main
 from skysim.config import Config
+from skysim.config.llm import LlmParams
 from skysim.experiments.planner_latency import run_latency_experiment
-from skysim.llm_params import LlmParams
 
 CIRCLE = '{"kind": "shape", "shape": "circle", "params": {"radius": 3}, "altitude": 2}'
 

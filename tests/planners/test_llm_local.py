@@ -11,8 +11,8 @@ import pytest
 
 from skysim.cli import main
 from skysim.config import Config, Geofence
+from skysim.config.llm import LlmParams
 from skysim.errors import InvalidInput, PlanRejected
-from skysim.llm_params import LlmParams
 from skysim.planners.base import PLANNERS, PlanContext
 from skysim.planners.llm.local_planner import coordinates_grammar
 from skysim.planners.llm.models import resolve_model

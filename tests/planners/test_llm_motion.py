@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from skysim.config import ApfParams, Config
+from skysim.config.llm import LlmParams
 from skysim.control.session import Session
-from skysim.llm_params import LlmParams
 from skysim.planners.base import PlanContext
 from skysim.planners.llm.core import Completion, LlmPlanner
 from skysim.planners.llm.parsing import AnswerInvalid

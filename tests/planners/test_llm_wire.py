@@ -11,9 +11,9 @@ from llm_wire import Reply, WireServer
 
 from skysim.cli import main
 from skysim.config import Config, PlannerParams, SimParams
+from skysim.config.llm import LlmParams
 from skysim.control.session import Session
 from skysim.errors import PlannerTimeout, PlanRejected, SkySimError
-from skysim.llm_params import LlmParams
 from skysim.planners.base import PLANNERS, PlanContext
 from skysim.plugins import load_plugins
 from skysim.run import fly_and_report

@@ -11,7 +11,7 @@ import argparse
 from dataclasses import replace
 
 from skysim.config import Config
-from skysim.llm_params import LLM_MODES
+from skysim.config.llm import LLM_MODES
 
 _FLAGS = {"llm_model": "model", "llm_base_url": "base_url", "llm_timeout": "timeout_s",
           "llm_mode": "mode", "llm_retries": "retries"}

@@ -83,8 +83,8 @@ from typing import Any
 
 import numpy as np
 
-from skysim.cbf_params import CbfParams
 from skysim.config import ApfParams, Config, Geofence
+from skysim.config.cbf import CbfParams
 from skysim.errors import ConfigError
 from skysim.safety.apf import attraction, candidate_pairs, check_inputs, row_norms
 from skysim.safety.base import FILTERS

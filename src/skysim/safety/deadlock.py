@@ -48,7 +48,7 @@ from typing import Any
 import numpy as np
 from scipy.spatial import cKDTree
 
-from skysim.cbf_params import CbfParams
+from skysim.config.cbf import CbfParams
 
 BLOCK_EPS_MPS = 0.02
 """The filter must have changed a command by more than this for it to count as blocked."""

@@ -15,8 +15,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.sparse.csgraph import shortest_path
 
-from skysim.cbf_params import CbfParams
 from skysim.config import Geofence
+from skysim.config.cbf import CbfParams
 from skysim.safety.lattice import Lattice, build_lattice, fit_offset, lane_costs, move_graph
 from skysim.safety.pibt import PibtPlanner
 from skysim.safety.rings import RingPlanner, RingTurn, assign_slots, find_turn, slot_costs

@@ -17,9 +17,9 @@ from typing import Any, Protocol
 
 import numpy as np
 
+from skysim.config.llm import LlmParams
 from skysim.errors import PlanRejected, SkySimError
 from skysim.guard import check_goals
-from skysim.llm_params import LlmParams
 from skysim.planners.base import PlanContext
 from skysim.planners.llm.parsing import AnswerInvalid, parse_coordinates, parse_program
 from skysim.planners.llm.program import compile_program, program_spec

@@ -18,8 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from skysim.config import Config
+from skysim.config.llm import LlmParams
 from skysim.errors import BackendUnavailable, InvalidInput, PlannerTimeout
-from skysim.llm_params import LlmParams
 from skysim.planners.llm.core import (
     Completion,
     LlmPlanner,

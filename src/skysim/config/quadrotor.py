@@ -1,7 +1,7 @@
 """The ``[quadrotor]`` config section: airframe, physics rate and the world's disturbances.
 
-Kept out of ``config.py`` (and out of ``skysim.backends``, so importing the config never
-imports a backend); ``config.Config.quadrotor`` holds one. Every disturbance is off by
+A module of `skysim.config` (not of ``skysim.backends``, so importing the config never
+imports a backend); ``Config.quadrotor`` holds one. Every disturbance is off by
 default, and all of them draw from one generator seeded by ``seed``.
 """
 

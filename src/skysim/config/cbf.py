@@ -1,6 +1,6 @@
 """The ``[cbf]`` config section: the control-barrier-function filter and its deadlock resolver.
 
-Kept out of ``config.py`` (which holds one as ``Config.cbf``) so the core config stays small.
+A module of `skysim.config` (whose ``Config.cbf`` holds one), so the core config stays small.
 The maths these numbers enter is documented in `skysim.safety.cbf`.
 """
 

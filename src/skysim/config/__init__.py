@@ -1,5 +1,8 @@
 """Configuration: frozen dataclasses holding the paper's defaults, loadable from TOML.
 
+The larger sections live in modules of their own beside this one (`skysim.config.cbf`,
+`.llm`, `.quadrotor`); ``[ros2]`` lives with its adapter (`skysim.ros2.params`).
+
 Validated once, at the boundary: a wrong field raises `ConfigError` naming the field and why.
 """
 
@@ -11,10 +14,10 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
-from skysim.cbf_params import CbfParams
+from skysim.config.cbf import CbfParams
+from skysim.config.llm import LlmParams
+from skysim.config.quadrotor import QuadrotorParams
 from skysim.errors import ConfigError
-from skysim.llm_params import LlmParams
-from skysim.quadrotor_params import QuadrotorParams
 from skysim.ros2.params import Ros2Params
 
 MAX_DRONES = 10_000

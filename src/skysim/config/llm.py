@@ -1,6 +1,6 @@
 """The ``[llm]`` config section: settings of the LLM planners (gemini, openai, local).
 
-Kept out of ``config.py`` so the core config stays small; ``config.Config.llm`` holds one.
+A module of `skysim.config`, so the core config stays small; ``Config.llm`` holds one.
 No SDK is imported here. API keys are never configuration: they come from the
 environment only (``GEMINI_API_KEY``, ``OPENAI_API_KEY``).
 """
