@@ -10,6 +10,7 @@ it, so the button is held for the file's length and the file ends in silence.
 from __future__ import annotations
 
 import io
+import re
 import wave
 
 import pytest
@@ -64,7 +65,9 @@ def test_a_spoken_command_shows_in_the_box_and_flies_on_send(voice_page, fake_mi
           f"{heard['latency_s']:.2f} s ({page.evaluate('window.skysim.voice.method')})")
     assert heard["understood"], heard
     assert page.input_value("#command-input") == heard["command"]
-    assert f"confidence {round(heard['confidence'] * 100)} %" in page.inner_text("#voice-status")
+    shown = re.search(r"confidence (\d+) %", page.inner_text("#voice-status"))
+    assert shown is not None  # the page rounds half up (Math.round), Python to even
+    assert abs(int(shown.group(1)) - heard["confidence"] * 100) <= 0.5 + 1e-9
     assert get_json(page.url + "api/commands") == []  # shown, not flown
     page.click("#command-form button[type=submit]")
     done = page.wait_for_selector("#history li[data-status='converged']", timeout=60_000)
