@@ -3,8 +3,8 @@
 The Cyclone DDS binding deserialises a sample field by field in Python: ~95 us an
 Odometry and ~40 us a Twist, so the bridge's poll of 1000 drones took ~96 ms (two 50 ms
 ticks) and the stand-in's ~40 ms. Taking the serialised sample (`skysim.ros2.dds`'s
-``take_latest_encoded``) and reading just the fields the loop uses with `struct` takes
-~5 us a message.
+``take_latest_encoded``) and reading just the fields the loop uses with numpy, one block
+per message layout, takes ~3 us a message.
 
 A sample is the 4-byte encapsulation header, then the body; alignment counts from the
 body's start. Plain CDR (XCDR1: header 0x0000 big-endian, 0x0001 little-endian, what
@@ -35,16 +35,6 @@ _TWIST = 7 + 36
 
 class MalformedSample(ValueError):
     """A serialised sample that is not a well-formed message of the expected type."""
-
-
-def decode_odometry(data: bytes) -> tuple[tuple[float, ...], tuple[float, ...],
-                                          tuple[float, ...]]:
-    """nav_msgs/msg/Odometry -> (position (3,) m, orientation (x, y, z, w), twist linear
-    (3,) m/s in the child frame)."""
-    order, at = odometry_layout(data)
-    pose = struct.unpack_from(order + "7d", data, at)
-    linear = struct.unpack_from(order + "3d", data, at + _TWIST * 8)
-    return pose[:3], pose[3:], linear
 
 
 def decode_odometries(samples: Sequence[bytes]) -> tuple[np.ndarray, np.ndarray, np.ndarray,
@@ -88,15 +78,9 @@ def _numbers(block: np.ndarray, order: str, at: int) -> np.ndarray:
     return np.hstack([pose, linear])
 
 
-def odometry_layout(data: bytes) -> tuple[str, int]:
-    """(struct byte order, offset of pose.pose.position.x) of an Odometry sample, after
-    checking it holds the whole message."""
-    order, at, _ = _odometry_layout(data)
-    return order, at
-
-
 def _odometry_layout(data: bytes) -> tuple[str, int, int]:
-    """`odometry_layout`, and the offset of child_frame_id's length."""
+    """(struct byte order, offset of pose.pose.position.x, offset of child_frame_id's
+    length) of an Odometry sample, after checking it holds the whole message."""
     order, cap = _encoding(data)
     try:
         child = _aligned(_past_string(data, _BODY + 8, order, cap), 4, cap)  # past frame_id

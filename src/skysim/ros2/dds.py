@@ -91,28 +91,27 @@ def write_encoded(writers: Sequence[Any], messages: Sequence[bytes]) -> None:
     header included, as `skysim.ros2.cdr` makes it). The binding's own ``write``
     serialises field by field in Python, ~45 us a Twist: 45 ms a tick for 1000 drones,
     most of a 50 ms period."""
-    from cyclonedds._clayer import ddspy_write
-
+    write = _raw_calls()[0]
     for writer, data in zip(writers, messages, strict=True):
-        if ddspy_write(writer._ref, data.ljust((len(data) + 3) & ~3, b"\0")) < 0:
+        if write(writer._ref, data.ljust((len(data) + 3) & ~3, b"\0")) < 0:
             raise BackendUnavailable(f"DDS write failed on {writer.topic.name}")
 
 
 @functools.cache
-def _raw_take() -> tuple[Callable[..., Any], int]:
-    """The binding's raw take and the mask of every sample state (looked up once: an
-    import statement per reader costs ~1 ms a tick at N = 1000)."""
-    from cyclonedds._clayer import ddspy_take
+def _raw_calls() -> tuple[Callable[..., Any], Callable[..., Any], int]:
+    """The binding's raw write and take, and the mask of every sample state (looked up
+    once: an import statement per reader costs ~1 ms a tick at N = 1000)."""
+    from cyclonedds._clayer import ddspy_take, ddspy_write
     from cyclonedds.core import InstanceState, SampleState, ViewState
 
-    return ddspy_take, SampleState.Any | ViewState.Any | InstanceState.Any
+    return ddspy_write, ddspy_take, SampleState.Any | ViewState.Any | InstanceState.Any
 
 
 def take_latest_encoded(reader: Any) -> bytes | None:
     """The newest valid sample ``reader`` has, still CDR-encoded (encapsulation header
     included), taking all it has; None when it has none. Skips the binding's Python
     deserialisation (see `skysim.ros2.cdr_read`)."""
-    take, every = _raw_take()
+    _, take, every = _raw_calls()
     taken = take(reader._ref, every, 64)
     if isinstance(taken, int):
         raise BackendUnavailable(f"DDS take failed on {reader.topic.name} (code {taken})")
