@@ -39,11 +39,14 @@ def fly_and_listen(env: dict, n: int, bridge_args: list[str], commands: str | li
     once the bridge has flown (held) for a second, ``pause_s`` apart, and the bridge runs
     until each has its outcome (a single command must converge), or, given ``fly_s``, for
     that long after the last was sent. The listener's gaps (s) over the whole time the
-    bridge published, and the bridge's events."""
+    bridge published, and the bridge's events (given ``fly_s``, as a peer saw them on
+    /skysim/events: the bridge was stopped mid-flight)."""
     times = out / "times.json"
     standin = _skysim("ros2", "standin", "--drones", str(n), "--duration", "200",
                       *standin_args, env=env, preexec_fn=lambda: os.nice(STANDIN_NICE))
-    listener = subprocess.Popen([sys.executable, str(LISTENER), "--out", str(times)],
+    wire_events = out / "wire_events.json"
+    listener = subprocess.Popen([sys.executable, str(LISTENER), "--out", str(times),
+                                 "--events", str(wire_events)],
                                 env=env, stderr=subprocess.PIPE, text=True)
     bridge = None
     try:
@@ -63,7 +66,9 @@ def fly_and_listen(env: dict, n: int, bridge_args: list[str], commands: str | li
             outcomes = _outcome_lines(bridge, sent, fly_limit_s)
             assert sent > 1 or "converged" in outcomes[-1], outcomes
         bridge.terminate()
-        bridge.communicate(timeout=60)
+        _, bridge_err = bridge.communicate(timeout=60)
+        assert fly_s is not None or (out / "run" / "events.json").exists(), \
+            f"bridge exited {bridge.returncode} without its report: {bridge_err[-2000:]}"
         listener.terminate()
         listener.communicate(timeout=30)
     finally:
@@ -77,6 +82,8 @@ def fly_and_listen(env: dict, n: int, bridge_args: list[str], commands: str | li
     gaps = np.diff(stamps)
     print(f"N = {n}: {len(stamps)} cmd_vel messages, gaps p50 {np.median(gaps) * 1e3:.0f} "
           f"ms, p99 {np.percentile(gaps, 99) * 1e3:.0f} ms, max {gaps.max() * 1e3:.0f} ms")
+    if fly_s is not None:  # stopped mid-flight: the events as a peer saw them on the wire
+        return gaps, json.loads(wire_events.read_text())
     return gaps, json.loads((out / "run" / "events.json").read_text())
 
 
@@ -146,6 +153,6 @@ def test_no_gap_while_1000_drones_are_planned_guarded_and_routed_offline(dds_env
     gaps, events = fly_and_listen(dds_env, 1000, [], SWAP, tmp_path,
                                   standin_args=("--rate", "20"), fly_s=8.0)
     applied = [e["data"] for e in events if e["kind"] == "plan_applied"]
-    assert [a["command"] for a in applied] == [SWAP]
+    assert [a["command"] for a in applied] == [SWAP], events
     assert len(gaps) > 150  # ~11 s of commands
     assert gaps.max() < LOADED * TICK_S, f"max gap {gaps.max() * 1e3:.0f} ms"
