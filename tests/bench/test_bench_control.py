@@ -37,7 +37,10 @@ def test_report_has_the_documented_keys(report):
     json.dumps(report)
 
 
+@pytest.mark.solo
 def test_vectorised_beats_the_paper_loop_at_30_drones(report):
+    """Solo: a timing ratio measured in one process, which another test worker on the same
+    two cores can tip (0.92 in one CI run)."""
     assert report["results"][1]["speedup_p50"] > 1
 
 
