@@ -17,7 +17,12 @@ class ConfigError(InvalidInput):
 
 
 class CommandNotUnderstood(SkySimError):
-    """The planner could not turn the text into a formation; the message says what it did get."""
+    """The planner could not turn the text into a formation; the message says what it did get.
+
+    unused: the runs of words it could not place, when that is why (else empty).
+    """
+
+    unused: tuple[str, ...] = ()
 
 
 class NotFlown(CommandNotUnderstood):

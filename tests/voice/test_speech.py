@@ -1,5 +1,5 @@
 """Synthesised speech end to end: espeak-ng speaks the paper's commands in a voice and at a
-speed nothing was tuned on (``skysim.bench.voice.HELD_OUT``), sox resamples, numpy adds
+speed pocketsphinx was not tuned on (``skysim.bench.voice.SEEN``), sox resamples, numpy adds
 white noise at 20 dB SNR; pocketsphinx transcribes and the offline planner must fly the
 typed command's goals (matched within 5 cm), with no wrong plan flown.
 """
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import pytest
 
-from skysim.bench.voice import COMMANDS, HELD_OUT, TUNED, run_one
+from skysim.bench.voice import COMMANDS, SEEN, TUNED, run_one
 from skysim.config import Config
 from skysim.voice import decode_wav, transcribe_wav
 from skysim.voice.judge import plan_goals
@@ -20,7 +20,7 @@ VOICE, WPM = "en-us+m3", 180
 
 
 def test_the_voice_is_held_out():
-    assert f"{VOICE}@{WPM}" in HELD_OUT and f"{VOICE}@{WPM}" not in TUNED
+    assert f"{VOICE}@{WPM}" in SEEN and f"{VOICE}@{WPM}" not in TUNED
 
 
 @pytest.mark.parametrize("snr", [None, 20.0], ids=["clean", "20dB"])

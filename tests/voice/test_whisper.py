@@ -127,12 +127,12 @@ def test_an_unrelated_sentence_is_not_flown(sentence):
     assert not _flown(heard.text, heard.confidence), heard
 
 
-def test_whisper_hears_a_held_out_accent_better_than_it_was_and_flies_nothing_wrong():
-    """Measured 10 of the paper's 13 commands (bench, en-gb-scotland@190 clean); pocketsphinx
-    flies a third of that voice's commands. Below 90 %: see docs/voice.md."""
-    from skysim.bench.voice import COMMANDS, HELD_OUT, run_one
+def test_whisper_hears_an_accent_better_than_pocketsphinx_and_flies_nothing_wrong():
+    """Measured 10 of the paper's 13 commands (bench, en-gb-scotland@190 clean, a voice
+    pocketsphinx was not tuned on); pocketsphinx flies a third of that voice's commands."""
+    from skysim.bench.voice import COMMANDS, SEEN, run_one
 
-    assert "en-gb-scotland@190" in HELD_OUT
+    assert "en-gb-scotland@190" in SEEN
     rows = [run_one(typed, n, "en-gb-scotland", 190, None, WHISPER)
             for category, typed, n in COMMANDS if category == "paper"]
     failures = [(r["spoken"], r["transcript"], r["confidence"]) for r in rows

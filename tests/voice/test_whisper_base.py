@@ -10,7 +10,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from skysim.bench.voice import COMMANDS, HELD_OUT, TUNED
+from skysim.bench.voice import COMMANDS, HELD_OUT, SEEN, TUNED
 from skysim.cli import main
 from skysim.config import Config
 from skysim.errors import ConfigError
@@ -80,6 +80,15 @@ def test_an_alternative_never_turns_a_refusal_into_another_command(best, other):
     assert choose(found, lambda text: text == other, 0.5).text == best
 
 
+def test_a_number_the_planner_could_not_use_may_give_way_to_a_word():
+    found = [_h("form a five"), _h("form a star")]
+    assert choose(found, UNDERSTANDS, 0.5).text == "form a star"
+    found = [_h("form a five by six great"), _h("form a five by six grid"),
+             _h("form a twelve by six grid")]
+    assert choose(found[::2], UNDERSTANDS, 0.5).text == "form a five by six great"
+    assert choose(found, UNDERSTANDS, 0.5).text == "form a five by six grid"
+
+
 def test_an_unsure_alternative_is_not_taken():
     found = [_h("move to meters forward"), _h("move two meters forward", 0.4)]
     assert choose(found, UNDERSTANDS, 0.5).text == "move to meters forward"
@@ -121,12 +130,12 @@ def _fly(tmp_path, capsys, typed: str, drones: int, voice: str, wpm: int) -> tup
     return out["transcript"], "right" if right else "wrong"
 
 
-@pytest.mark.parametrize("voice", ["en-gb-scotland@190", "en-029@150"])
+@pytest.mark.parametrize("voice", ["en-gb-x-rp+m5@170", "en-us-nyc+m7@150"])
 def test_base_flies_the_paper_commands_in_held_out_voices(voice, tmp_path, capsys):
-    """Two held-out accents (picked before measuring) x the paper's 13 commands, clean,
-    through ``skysim plan --audio``: measured 13 and 11 of 13 (bench, docs/voice.md), so
-    at least 11, none flown wrong. Below the issue's 90 % on en-029: see docs/voice.md."""
-    assert voice in HELD_OUT and voice not in TUNED
+    """Two held-out voices (picked before any was transcribed) x the paper's 13 commands,
+    clean, through ``skysim plan --audio`` with repair and the ambiguity check on: measured
+    13 and 12 of 13 (bench, docs/voice.md), so at least 11 each, none flown wrong."""
+    assert voice in HELD_OUT and voice not in TUNED and voice not in SEEN
     name, wpm = voice.split("@")
     paper = [(typed, n) for category, typed, n in COMMANDS if category == "paper"]
     results = [(typed, *_fly(tmp_path, capsys, typed, n, name, int(wpm))) for typed, n in paper]

@@ -52,8 +52,14 @@ COMMANDS: tuple[tuple[str, str, int], ...] = (
 TUNED = ("en-us@160", "en-gb@175", "en-us+f2@165", "en-gb-x-rp@150")
 """Voices the pocketsphinx settings (noise floor, discount, language weight, confidence
 threshold) were chosen on."""
-HELD_OUT = ("en-us+f3@140", "en-gb-scotland@190", "en-029@150", "en-us+m3@180")
-"""Voices and speeds nothing was tuned on: the issue's acceptance is measured on these."""
+SEEN = ("en-us+f3@140", "en-gb-scotland@190", "en-029@150", "en-us+m3@180",
+        "en-gb-x-gbclan@165", "en-gb-x-gbcwmd@155", "en-us-nyc@175", "en-us+f4@150")
+"""Voices pocketsphinx was not tuned on, but whose failures Whisper base's prompt, the
+planner-in-the-loop rules, the repair by sound and the ambiguity weight were chosen
+looking at (the last four were held out until the repair was measured on them)."""
+HELD_OUT = ("en-gb-x-rp+m5@170", "en-gb-scotland+f4@160", "en-us-nyc+m7@150", "en-029+f2@175")
+"""Voices and speeds nothing was tuned on or looked at (picked before any of them was
+transcribed): the issue's acceptance is measured on these."""
 NOISE = (None, 20.0)
 """Signal-to-noise ratios, dB (None: clean)."""
 
@@ -104,8 +110,10 @@ def summarise(rows: Sequence[dict[str, Any]], held_out: Sequence[str]) -> dict[s
     results = [{"voice": v, "wpm": w, "snr_db": s, "held_out": f"{v}@{w}" in held_out,
                 **_stats(g)} for (v, w, s), g in groups.items()]
     held = [r for r in rows if f"{r['voice']}@{r['wpm']}" in held_out]
+    paper = [r for r in held if r.get("category") == "paper"]
     return {"results": results, "rows": list(rows), "overall": _stats(rows),
-            "held_out": _stats(held) if held else None}
+            "held_out": _stats(held) if held else None,
+            "held_out_paper": _stats(paper) if paper else None}
 
 
 def _stats(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
@@ -123,24 +131,27 @@ def _stats(rows: Sequence[dict[str, Any]]) -> dict[str, Any]:
 
 def format_table(report: dict[str, Any], failures: bool = False) -> str:
     """One line per voice/speed/noise group, the overall and held-out lines, failures."""
-    head = (f"{'voice':<16}{'wpm':>5}{'noise':>8}{'WER %':>8}{'acc %':>8}{'wrong':>7}"
+    head = (f"{'voice':<20}{'wpm':>5}{'noise':>8}{'WER %':>8}{'acc %':>8}{'wrong':>7}"
             f"{'lat s':>7}{'4 s utt':>9}{'cpu 4 s':>9}")
     lines = [head, "-" * len(head)]
 
     def line(name: str, wpm: str, noise: str, s: dict[str, Any]) -> str:
-        return (f"{name:<16}{wpm:>5}{noise:>8}{100 * s['wer']:>8.1f}{100 * s['accuracy']:>8.1f}"
+        return (f"{name:<20}{wpm:>5}{noise:>8}{100 * s['wer']:>8.1f}{100 * s['accuracy']:>8.1f}"
                 f"{s['wrong_flown']:>7}{s['latency_s_mean']:>7.2f}"
                 f"{s['latency_4s_utterance_s']:>9.2f}{s['cpu_4s_utterance_s']:>9.2f}")
 
     for r in report["results"]:
         noise = "clean" if r["snr_db"] is None else f"{r['snr_db']:g} dB"
-        lines.append(line(r["voice"] + ("" if r["held_out"] else " *"), str(r["wpm"]), noise, r))
+        mark = "" if r["held_out"] else " +" if f"{r['voice']}@{r['wpm']}" in SEEN else " *"
+        lines.append(line(r["voice"] + mark, str(r["wpm"]), noise, r))
     lines.append("-" * len(head))
     lines.append(line("overall", "", "", report["overall"]))
     if report["held_out"]:
         lines.append(line("held out", "", "", report["held_out"]))
-    lines.append("* tuned on; wrong: flown with other goals than typed; 4 s utt / cpu 4 s: "
-                 "median wall / CPU time of utterances >= 2 s, scaled to 4 s")
+    if report.get("held_out_paper"):
+        lines.append(line("held out, paper", "", "", report["held_out_paper"]))
+    lines.append("* tuned on, + looked at; wrong: flown with other goals than typed; "
+                 "4 s utt / cpu 4 s: median wall / CPU time of utterances >= 2 s, scaled to 4 s")
     if failures:
         lines += [f"  {r['voice']}@{r['wpm']} {r['snr_db']}: {r['spoken']!r} -> "
                   f"{r['transcript']!r} ({r['confidence']:.2f})"
@@ -156,7 +167,8 @@ def run_voice_bench(voices: Sequence[tuple[str, int]], noise: Sequence[float | N
     rows = []
     for voice, wpm in voices:
         for snr in noise:
-            rows += [run_one(typed, n, voice, wpm, snr, config) for _, typed, n in COMMANDS]
+            rows += [{"category": category, **run_one(typed, n, voice, wpm, snr, config)}
+                     for category, typed, n in COMMANDS]
             if report:
                 report(f"bench voice: {voice}@{wpm} {snr or 'clean'} done")
     return summarise(rows, held_out)
@@ -172,14 +184,21 @@ def _noise(text: str) -> list[float | None]:
 def main(argv: Sequence[str] | None = None, prog: str = "bench_voice") -> int:
     """Run the benchmark from the command line; progress lines go to stderr."""
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
-    parser.add_argument("--voices", default=",".join((*TUNED, *HELD_OUT)),
-                        help="espeak-ng VOICE@WPM list (default: tuned and held-out voices)")
+    parser.add_argument("--voices", default=",".join((*TUNED, *SEEN, *HELD_OUT)),
+                        help="espeak-ng VOICE@WPM list (default: tuned, looked-at and "
+                        "held-out voices)")
     parser.add_argument("--noise", default="clean,20", help="clean and/or SNR values, dB")
     parser.add_argument("--transcriber", help="transcriber name (default: [voice] config)")
     parser.add_argument("--whisper-model", choices=("tiny.en", "base"),
                         help="the whisper transcriber's model (default: [voice] whisper_model)")
     parser.add_argument("--n-best", type=int, help="whisper: hypotheses the planner may pick "
                         "from (default: [voice] n_best)")
+    parser.add_argument("--repair", action=argparse.BooleanOptionalAction, default=None,
+                        help="whisper, n-best > 1: repair refused transcripts by sound "
+                        "(default: [voice] repair)")
+    parser.add_argument("--ambiguity-weight", type=float, help="whisper, n-best > 1: how "
+                        "much the beam's weight on other plans lowers confidence (0: off; "
+                        "default: [voice] ambiguity_weight)")
     parser.add_argument("--failures", action="store_true", help="list each failing case")
     add_json_option(parser)
     args = parser.parse_args(argv)
@@ -190,6 +209,11 @@ def main(argv: Sequence[str] | None = None, prog: str = "bench_voice") -> int:
         config = replace(config, voice=replace(config.voice, whisper_model=args.whisper_model))
     if args.n_best:
         config = replace(config, voice=replace(config.voice, n_best=args.n_best))
+    if args.repair is not None:
+        config = replace(config, voice=replace(config.voice, repair=args.repair))
+    if args.ambiguity_weight is not None:
+        config = replace(config, voice=replace(config.voice,
+                                               ambiguity_weight=args.ambiguity_weight))
     report = run_voice_bench(parse_voices(args.voices), _noise(args.noise), config.validate(),
                              report=progress)
     written = emit_report(report, format_table(report, args.failures), args.json)

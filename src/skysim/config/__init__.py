@@ -172,6 +172,15 @@ class VoiceParams:
     n_best: int = 1
     """``whisper``: hypotheses kept from its beam (1..5); above 1, a transcript the offline
     planner refuses may be replaced by a close alternative it understands."""
+    repair: bool = True
+    """``whisper`` with n_best > 1: a transcript the planner refuses may also be repaired by
+    sound into the planner's words ("blend" -> "land"), if Whisper, judging the repaired
+    text against the audio, is at least min_confidence sure of it; numbers, negations,
+    conditions and questions are never touched (``skysim.voice.repair``)."""
+    ambiguity_weight: float = 1.5
+    """``whisper`` with n_best > 1: confidence is at most 1 - this x the share of the beam on
+    hypotheses the planner would fly otherwise ("form a square" behind "form a sphere");
+    0 turns the check off, 2 refuses at a quarter."""
     base_url: str = ""
     timeout_s: float = 30.0
     """Per-request time limit of a transcription server, s."""
@@ -188,6 +197,9 @@ class VoiceParams:
                               f"{self.whisper_model!r}")
         if self.n_best not in range(1, 6):
             raise ConfigError(f"voice.n_best must be 1..5, got {self.n_best!r}")
+        if not (math.isfinite(self.ambiguity_weight) and 0.0 <= self.ambiguity_weight <= 10.0):
+            raise ConfigError(f"voice.ambiguity_weight must lie in [0, 10], got "
+                              f"{self.ambiguity_weight!r}")
         if not self.max_seconds <= 600.0:
             raise ConfigError(f"voice.max_seconds must be <= 600, got {self.max_seconds!r}")
         for name in ("max_seconds", "timeout_s"):

@@ -79,17 +79,38 @@ def plan_goals(command: str, drones: int, config: object) -> np.ndarray | None:
     """The offline planner's guarded goals of the last step, (N, 3) m, world, from the spawn
     grid; None when it refuses."""
     from skysim.bench.language import outcome_of_plan
+
+    try:
+        plan, start = _plan(command, drones, config)
+        return outcome_of_plan(plan, start, config.geofence).goals
+    except SkySimError:
+        return None
+
+
+def unused_words(command: str, drones: int, config: object) -> frozenset[str]:
+    """The words the offline planner could not place when it refuses ``command`` for that
+    reason (lower case); empty when it plans it or refuses it for another."""
+    from skysim.errors import CommandNotUnderstood
+
+    try:
+        _plan(command, drones, config)
+    except CommandNotUnderstood as error:
+        return frozenset(w.lower() for span in error.unused for w in span.split())
+    except SkySimError:
+        pass
+    return frozenset()
+
+
+def _plan(command: str, drones: int, config: object) -> tuple[object, np.ndarray]:
+    """The offline planner's plan of ``command`` for ``drones`` at rest on the spawn grid,
+    and that grid (N, 3) m; raises as the planner does."""
     from skysim.planners.base import PlanContext
     from skysim.spawn import spawn_grid
     from skysim.types import SwarmState
 
     start = spawn_grid(drones, config.sim, config.geofence, config.seed)
     ctx = PlanContext(geofence=config.geofence, r_min=config.apf.r_min, home=start)
-    try:
-        plan = _offline(config).plan(command, SwarmState.at_rest(start), ctx)
-        return outcome_of_plan(plan, start, config.geofence).goals
-    except SkySimError:
-        return None
+    return _offline(config).plan(command, SwarmState.at_rest(start), ctx), start
 
 
 @functools.cache

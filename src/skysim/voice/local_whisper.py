@@ -11,6 +11,7 @@ scores into a 0..1 confidence by `confidence` (both in ``skysim.voice.whisper_te
 
 from __future__ import annotations
 
+import functools
 import threading
 from collections.abc import Callable
 from typing import Any
@@ -23,7 +24,7 @@ from skysim.voice.base import Transcript
 from skysim.voice.sphinx import condition, padded
 from skysim.voice.wav import SAMPLE_RATE, resample
 from skysim.voice.whisper_models import model_directory
-from skysim.voice.whisper_nbest import choose, hypotheses
+from skysim.voice.whisper_nbest import choose, contradiction, hypotheses, repaired
 from skysim.voice.whisper_text import PROMPTS, confidence, normalise
 
 PAD_S = 0.5
@@ -59,8 +60,12 @@ class WhisperTranscriber:
         self.language = config.voice.language or "en"
         self.prompt = PROMPTS[config.voice.whisper_model] if prompt == "" else prompt
         self.n_best = config.voice.n_best
+        self.repair = config.voice.repair
+        self.ambiguity_weight = config.voice.ambiguity_weight
         self.min_confidence = config.voice.min_confidence
-        self._understands = planner_understands(config)
+        self._plans = planner_plans(config)
+        self._understands = lambda text: self._plans(text) is not None
+        self._unused = planner_unused(config)
         self._model = WhisperModel(str(self.path), device="cpu", compute_type="int8",
                                    cpu_threads=CPU_THREADS, local_files_only=True)
         self._lock = threading.Lock()
@@ -87,19 +92,60 @@ class WhisperTranscriber:
 
     def _planner_in_the_loop(self, pcm: np.ndarray) -> tuple[str, float]:
         with self._lock:
-            found = hypotheses(self._model, pcm, self.language, self.prompt, self.n_best,
-                               DECODE_OPTIONS)
-        chosen = choose(found, self._understands, self.min_confidence)
-        return chosen.text, chosen.confidence
+            decoded = hypotheses(self._model, pcm, self.language, self.prompt, self.n_best,
+                                 DECODE_OPTIONS)
+            chosen = choose(decoded.found, self._understands, self.min_confidence)
+            if self.repair and not self._understands(chosen.text):
+                from skysim.voice.repair import planner_repairer
+
+                repairs = planner_repairer().candidates
+                chosen = repaired(decoded, lambda t: [r.text for r in repairs(
+                    t, self._unused(normalise(t)))], self._understands,
+                    self.min_confidence) or chosen
+        if not self.ambiguity_weight:
+            return chosen.text, chosen.confidence
+        # the weight: 1.5 (a third of the beam on another plan is 0.5) was chosen on the
+        # tuned and looked-at voices, where transcripts flown right had up to 0.29 of their
+        # beam on another plan and 2.0 refused four of them
+        other = contradiction(decoded.found, chosen.text, self._plans, _same_plan)
+        return chosen.text, min(chosen.confidence, 1.0 - self.ambiguity_weight * other)
+
+
+def planner_plans(config: Config) -> Callable[[str], tuple[int, np.ndarray] | None]:
+    """text -> (drones, goals (N, 3) m) of the offline planner's plan for the first of
+    `UNDERSTAND_DRONES` it plans, or None; remembered per text."""
+    from skysim.voice.judge import plan_goals
+    from skysim.voice.spoken import for_planner
+
+    @functools.lru_cache(maxsize=512)
+    def plans(text: str) -> tuple[int, np.ndarray] | None:
+        for n in UNDERSTAND_DRONES:
+            goals = plan_goals(for_planner(text), n, config)
+            if goals is not None:
+                return n, goals
+        return None
+
+    return plans
+
+
+def planner_unused(config: Config) -> Callable[[str], frozenset[str]]:
+    """text -> the words the offline planner could not place in it (for 10 drones)."""
+    from skysim.voice.judge import unused_words
+    from skysim.voice.spoken import for_planner
+
+    return lambda text: unused_words(for_planner(text), UNDERSTAND_DRONES[0], config)
 
 
 def planner_understands(config: Config) -> Callable[[str], bool]:
     """Whether the offline planner plans ``text`` for one of `UNDERSTAND_DRONES`."""
-    from skysim.voice.judge import plan_goals
-    from skysim.voice.spoken import for_planner
+    plans = planner_plans(config)
+    return lambda text: plans(text) is not None
 
-    return lambda text: any(plan_goals(for_planner(text), n, config) is not None
-                            for n in UNDERSTAND_DRONES)
+
+def _same_plan(a: tuple[int, np.ndarray], b: tuple[int, np.ndarray]) -> bool:
+    from skysim.voice.judge import same_goals
+
+    return a[0] == b[0] and same_goals(a[1], b[1])
 
 
 def make_whisper_transcriber(config: Config) -> WhisperTranscriber:

@@ -26,12 +26,13 @@ def _tool(name: str) -> str:
 
 def speak(text: str, voice: str = "en-us", wpm: int = 160, rate: int = 16000) -> bytes:
     """``text`` spoken by espeak-ng voice ``voice`` at ``wpm`` words a minute, resampled by
-    sox to ``rate`` Hz: WAV bytes, 16-bit mono."""
+    sox to ``rate`` Hz: WAV bytes, 16-bit mono, the same bytes on every call."""
     if not text.strip() or text.lstrip().startswith("-"):
         raise InvalidInput(f"cannot speak {text!r}")
     spoken = subprocess.run([_tool("espeak-ng"), "-v", voice, "-s", str(wpm), "--stdout", text],
                             capture_output=True, check=True, timeout=60).stdout
-    streamed = subprocess.run([_tool("sox"), "-t", "wav", "-", "-t", "raw", "-e", "signed",
+    # -R: sox's dither is seeded, so the same text in the same voice is the same audio
+    streamed = subprocess.run([_tool("sox"), "-R", "-t", "wav", "-", "-t", "raw", "-e", "signed",
                                "-r", str(rate), "-c", "1", "-b", "16", "-L", "-"],
                               input=spoken, capture_output=True, check=True, timeout=60).stdout
     out = io.BytesIO()

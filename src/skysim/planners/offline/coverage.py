@@ -89,5 +89,7 @@ def check_coverage(scan: Scan, understood: str) -> None:
     if not left:
         return
     said = ", ".join(f'"{span}"' for span in left[:4])
-    raise CommandNotUnderstood(f"understood {understood}, but not {said}: nothing is flown "
-                               "until every word is understood (rephrase or leave it out)")
+    error = CommandNotUnderstood(f"understood {understood}, but not {said}: nothing is flown "
+                                 "until every word is understood (rephrase or leave it out)")
+    error.unused = tuple(left)
+    raise error
