@@ -1,23 +1,13 @@
-"""Shared fixtures of the voice tests: synthesised speech (espeak-ng + sox), WAV builders."""
+"""Shared fixtures of the voice tests: synthesised speech (espeak-ng + sox)."""
 
 from __future__ import annotations
 
-import io
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
-from scipy.io import wavfile
 
-sys.path.insert(0, str(Path(__file__).parent))
-
-
-def wav_of(samples: np.ndarray, rate: int) -> bytes:
-    """WAV bytes of ``samples`` ((S,) or (S, C); dtype picks the sample format)."""
-    out = io.BytesIO()
-    wavfile.write(out, rate, samples)
-    return out.getvalue()
+sys.path.insert(0, str(Path(__file__).parent))  # voice_support, whisper_wire
 
 
 @pytest.fixture(scope="session")

@@ -10,7 +10,7 @@ import types
 
 import numpy as np
 import pytest
-from conftest import wav_of
+from voice_support import wav_of
 from whisper_wire import WhisperServer
 
 from skysim.cli import main

@@ -6,7 +6,7 @@ import struct
 
 import numpy as np
 import pytest
-from conftest import wav_of
+from voice_support import wav_of
 
 from skysim.errors import InvalidInput
 from skysim.voice import SAMPLE_RATE, decode_wav

@@ -23,7 +23,7 @@ from skysim.voice.whisper_models import BASE_SHA256, BASE_SIZE, _join, base_mode
 from skysim.voice.whisper_nbest import Hypothesis, choose
 
 BASE = replace(Config(), voice=replace(Config().voice, transcriber="whisper",
-                                       whisper_model="base", n_best=5))
+                                       whisper_model="base", n_best=8))
 UNDERSTANDS = planner_understands(Config())
 
 
@@ -46,7 +46,7 @@ def test_a_wrong_part_is_refused_and_leaves_nothing(tmp_path):
 
 
 @pytest.mark.parametrize(("field", "value"), [("whisper_model", "small"), ("n_best", 0),
-                                              ("n_best", 6)])
+                                              ("n_best", 9)])
 def test_bad_whisper_settings_are_config_errors(field, value):
     with pytest.raises(ConfigError, match=f"voice.{field}"):
         replace(Config().voice, **{field: value}).validate()
@@ -98,7 +98,7 @@ def test_base_flies_a_spoken_command_from_the_command_line(tmp_path, capsys):
     wav = tmp_path / "sphere.wav"
     wav.write_bytes(speak("form a sphere of radius two meters", "en-029", 150))
     config = tmp_path / "skysim.toml"
-    config.write_text('[voice]\ntranscriber = "whisper"\nwhisper_model = "base"\nn_best = 5\n')
+    config.write_text('[voice]\ntranscriber = "whisper"\nwhisper_model = "base"\nn_best = 8\n')
     assert main(["plan", "--config", str(config), "--audio", str(wav), "--drones", "10",
                  "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -119,7 +119,7 @@ def _fly(tmp_path, capsys, typed: str, drones: int, voice: str, wpm: int) -> tup
     wav = tmp_path / "command.wav"
     wav.write_bytes(speak(spell_out(typed), voice, wpm))
     config = tmp_path / "skysim.toml"
-    config.write_text('[voice]\ntranscriber = "whisper"\nwhisper_model = "base"\nn_best = 5\n')
+    config.write_text('[voice]\ntranscriber = "whisper"\nwhisper_model = "base"\nn_best = 8\n')
     code = main(["plan", "--config", str(config), "--audio", str(wav), "--drones", str(drones),
                  "--json"])
     captured = capsys.readouterr()

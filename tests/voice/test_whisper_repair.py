@@ -18,7 +18,7 @@ from skysim.voice.wav import resample
 from skysim.voice.whisper_nbest import Decoded, Hypothesis, hypotheses, repaired
 
 BASE = replace(Config(), voice=replace(Config().voice, transcriber="whisper",
-                                       whisper_model="base", n_best=5))
+                                       whisper_model="base", n_best=8))
 UNDERSTANDS = planner_understands(Config())
 
 
@@ -29,7 +29,7 @@ def _decoded(spoken: str, voice: str = "en-gb", wpm: int = 175,
     audio, rate = decode_wav(add_noise(speak(spoken, voice, wpm), snr))
     pcm = np.clip(padded(condition(resample(audio, rate)), PAD_S), -1, 1).astype(np.float32)
     with transcriber._lock:
-        return hypotheses(transcriber._model, pcm, "en", transcriber.prompt, 5, DECODE_OPTIONS)
+        return hypotheses(transcriber._model, pcm, "en", transcriber.prompt, 8, DECODE_OPTIONS)
 
 
 def _judge(decoded: Decoded, texts: list[str]) -> dict[str, float]:

@@ -170,8 +170,9 @@ class VoiceParams:
     """The ``whisper`` transcriber's model from its wheel: tiny.en or base (multilingual,
     decoded as English); ignored when model names a directory."""
     n_best: int = 1
-    """``whisper``: hypotheses kept from its beam (1..5); above 1, a transcript the offline
-    planner refuses may be replaced by a close alternative it understands."""
+    """``whisper``: hypotheses kept from its beam (1..8; the beam is at least 5 wide and at
+    least n_best); above 1, a transcript the offline planner refuses may be replaced by a
+    close alternative it understands."""
     repair: bool = True
     """``whisper`` with n_best > 1: a transcript the planner refuses may also be repaired by
     sound into the planner's words ("blend" -> "land"), if Whisper, judging the repaired
@@ -195,8 +196,8 @@ class VoiceParams:
         if self.whisper_model not in ("tiny.en", "base"):
             raise ConfigError(f"voice.whisper_model must be tiny.en or base, got "
                               f"{self.whisper_model!r}")
-        if self.n_best not in range(1, 6):
-            raise ConfigError(f"voice.n_best must be 1..5, got {self.n_best!r}")
+        if self.n_best not in range(1, 9):
+            raise ConfigError(f"voice.n_best must be 1..8, got {self.n_best!r}")
         if not (math.isfinite(self.ambiguity_weight) and 0.0 <= self.ambiguity_weight <= 10.0):
             raise ConfigError(f"voice.ambiguity_weight must lie in [0, 10], got "
                               f"{self.ambiguity_weight!r}")

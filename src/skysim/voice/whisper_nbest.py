@@ -60,7 +60,8 @@ class Decoded:
 
 def hypotheses(model: Any, pcm: np.ndarray, language: str, prompt: str | None, n_best: int,
                options: dict[str, Any]) -> Decoded:
-    """The ``n_best`` transcripts of ``pcm`` (16 kHz float32, < 30 s), best first."""
+    """The ``n_best`` transcripts of ``pcm`` (16 kHz float32, < 30 s), best first, from a
+    beam at least ``n_best`` wide (8 costs about what 5 does: the encoder dominates)."""
     from faster_whisper.audio import pad_or_trim
     from faster_whisper.tokenizer import Tokenizer
     from faster_whisper.transcribe import get_compression_ratio, get_suppressed_tokens
@@ -72,7 +73,7 @@ def hypotheses(model: Any, pcm: np.ndarray, language: str, prompt: str | None, n
     features = pad_or_trim(model.feature_extractor(pcm)[..., :-1])
     encoded = model.encode(features)
     result = model.model.generate(
-        encoded, [start], beam_size=options["beam_size"],
+        encoded, [start], beam_size=max(options["beam_size"], n_best),
         num_hypotheses=n_best, return_scores=True, return_no_speech_prob=True,
         max_length=model.max_length, suppress_blank=True,
         suppress_tokens=get_suppressed_tokens(tokenizer, [-1]))[0]
