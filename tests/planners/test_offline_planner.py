@@ -144,6 +144,25 @@ def test_altitude_scale_hold_and_move_to():
     assert plan("move to (5, 5)", positions) == pytest.approx(np.array([[4, 5, 1], [6, 5, 3]]))
 
 
+def test_hold_brings_a_drone_just_outside_the_fence_back_to_its_edge():
+    fence = CTX.geofence
+    positions = np.array([[fence.x_max + 0.02, 0.0, 1.0], [0.0, 0.0, fence.z_min - 0.01],
+                          [1.0, 1.0, 2.0]])
+    result = OfflinePlanner().plan("hold position", SwarmState.at_rest(positions), CTX)
+    assert result.goals == pytest.approx(np.array([[fence.x_max, 0, 1], [0, 0, fence.z_min],
+                                                   [1, 1, 2]]))
+    assert any("hold at its edge" in note for note in result.notes)
+    from skysim.guard import check_goals
+
+    check_goals(result.goals, 3, fence)  # accepted: before, the guard refused the hold
+    far = positions.copy()
+    far[0, 0] = fence.x_max + 0.5  # far out: not moved, and refused as before
+    goals = OfflinePlanner().plan("hold position", SwarmState.at_rest(far), CTX).goals
+    assert goals[0] == pytest.approx(far[0])
+    with pytest.raises(PlanRejected, match="outside the geofence"):
+        check_goals(goals, 3, fence)
+
+
 def test_relative_spec_in_plan():
     result = OfflinePlanner().plan("move 2 m forward", spawn(3), CTX)
     assert result.spec == {"kind": "relative", "action": "move", "offset_m": [2.0, 0.0, 0.0]}

@@ -144,11 +144,32 @@ def _relative_goals(spec: RelativeSpec, state: SwarmState,
     notes: list[str] = []
     if spec.action == "home":
         return _home_goals(positions, ctx), notes, []
+    if spec.action == "hold":
+        return _hold_goals(positions, ctx, notes), notes, []
     try:
         goals = _transform(spec, positions, notes)
     except ValueError as error:
         raise PlanRejected(str(error)) from None
     return goals, notes, _relative_warnings(spec, goals, ctx)
+
+
+HOLD_INSIDE_M = 0.1
+"""A drone at most this far outside the geofence (a filter's overshoot after a dense
+manoeuvre) holds at the nearest point inside it; one farther out, or on the ground below
+the fence floor, keeps its own position as the goal, which the guard refuses as it would
+any goal there."""
+
+
+def _hold_goals(positions: np.ndarray, ctx: PlanContext, notes: list[str]) -> np.ndarray:
+    """positions: (N, 3) m -> hold goals, (N, 3) m: each drone where it is, or just inside
+    the fence when it has drifted up to `HOLD_INSIDE_M` out of it."""
+    inside = np.clip(positions, ctx.geofence.lower, ctx.geofence.upper)
+    near = np.abs(inside - positions).max(axis=1) <= HOLD_INSIDE_M
+    goals = np.where(near[:, None], inside, positions)
+    moved = int((goals != positions).any(axis=1).sum())
+    if moved:
+        notes.append(f"{moved} drone(s) just outside the geofence hold at its edge")
+    return goals
 
 
 def _transform(spec: RelativeSpec, positions: np.ndarray, notes: list[str]) -> np.ndarray:
