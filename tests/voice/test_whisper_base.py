@@ -108,6 +108,19 @@ def test_base_flies_a_spoken_command_from_the_command_line(tmp_path, capsys):
     assert same_goals(np.asarray(out["goals"]), typed), out
 
 
+def test_the_most_accurate_setting_is_three_flags_away(tmp_path, capsys):
+    wav = tmp_path / "star.wav"
+    wav.write_bytes(speak("form a star", "en-us+m3", 180))
+    assert main(["plan", "--audio", str(wav), "--transcriber", "whisper", "--whisper-model",
+                 "base", "--n-best", "8", "--drones", "10", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["transcriber"] == "whisper" and out["transcript"] == "form a star", out
+    assert main(["plan", "--audio", str(wav), "--transcriber", "whisper", "--n-best", "9",
+                 "--drones", "10"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "voice.n_best must be 1..8" in err[0], err
+
+
 def test_base_with_the_planner_in_the_loop_does_not_fly_a_spoken_negation():
     audio, rate = decode_wav(speak("do not land", "en-us+m3", 180))
     heard = cached_transcriber(BASE).transcribe(audio, rate)

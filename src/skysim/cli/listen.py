@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from skysim.cli.options import add_start_option, add_swarm_options
-from skysim.cli.voice import heard, voice_config
+from skysim.cli.voice import add_transcriber_options, heard, voice_config
 from skysim.errors import BackendUnavailable, CommandNotUnderstood
 
 RATE = 16_000
@@ -31,8 +31,7 @@ def add(commands: argparse._SubParsersAction) -> None:
         description="Press Enter, speak, press Enter: the transcript is shown and, once "
                     "confirmed (or with --yes), flown as skysim run flies a typed command. "
                     "Needs sounddevice (pip install sounddevice).")
-    parser.add_argument("--transcriber", metavar="NAME",
-                        help="speech to text: pocketsphinx (default, offline) or openai")
+    add_transcriber_options(parser)
     add_swarm_options(parser)
     add_start_option(parser)
     parser.add_argument("--out", metavar="DIR", help="run directory (default: runs/<command>)")
