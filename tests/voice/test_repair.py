@@ -14,7 +14,7 @@ REPAIRER = planner_repairer()
 
 
 def _texts(text: str) -> list[str]:
-    return [r.text for r in REPAIRER.candidates(text)]
+    return REPAIRER.candidates(text)
 
 
 def test_a_misheard_word_is_repaired_to_the_planner_word_it_sounds_like():

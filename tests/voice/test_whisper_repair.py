@@ -52,7 +52,7 @@ def test_the_judge_prefers_what_was_said_to_another_shape_or_a_shorter_text():
 def _repair(decoded: Decoded, written: str) -> Hypothesis | None:
     forced = Decoded([Hypothesis("", 0.0, written)], decoded.no_speech_prob, decoded.judge)
     with cached_transcriber(BASE)._lock:
-        return repaired(forced, lambda t: [r.text for r in planner_repairer().candidates(t)],
+        return repaired(forced, planner_repairer().candidates,
                         UNDERSTANDS, 0.5)
 
 
@@ -66,7 +66,7 @@ def test_a_repair_the_audio_supports_is_taken():
 @pytest.mark.parametrize("spoken", ["hold position", "take off", "form a star"])
 def test_a_repair_the_audio_does_not_support_is_refused(spoken):
     # "Blend." repairs to "Land.", which the planner flies: only the audio can say no
-    assert "Land." in [r.text for r in planner_repairer().candidates("Blend.")]
+    assert "Land." in planner_repairer().candidates("Blend.")
     assert _repair(_decoded(spoken), "Blend.") is None
 
 

@@ -99,9 +99,8 @@ class WhisperTranscriber:
                 from skysim.voice.repair import planner_repairer
 
                 repairs = planner_repairer().candidates
-                chosen = repaired(decoded, lambda t: [r.text for r in repairs(
-                    t, self._unused(normalise(t)))], self._understands,
-                    self.min_confidence) or chosen
+                chosen = repaired(decoded, lambda t: repairs(t, self._unused(normalise(t))),
+                                  self._understands, self.min_confidence) or chosen
         if not self.ambiguity_weight:
             return chosen.text, chosen.confidence
         # the weight: 1.5 (a third of the beam on another plan is 0.5) was chosen on the

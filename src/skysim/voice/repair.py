@@ -23,16 +23,10 @@ import functools
 import itertools
 import re
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 
 from skysim.planners.offline import lexicon as lx
-from skysim.planners.offline.intent import (
-    CONDITIONS,
-    HALT_VERBS,
-    MODALS,
-    NEGATIONS,
-    QUESTION_WORDS,
-)
+from skysim.planners.offline.intent import HALT_VERBS
+from skysim.voice.whisper_nbest import KEEP_WORDS, NUMBERS
 
 MAX_SPAN = 3
 """Most words one replaced span holds (and most words a replacement phrase holds)."""
@@ -44,26 +38,15 @@ PER_SPAN = 4
 """Replacements kept per span (the nearest by sound)."""
 MAX_CANDIDATES = 48
 """Candidates returned per transcript (single repairs first, then pairs), nearest first."""
-NUMBER_WORDS = frozenset({*lx.SMALL_NUMBERS, *lx.TENS, *lx.SCALES, *lx.FRACTIONS,
-                          *lx.MULTIPLIER_WORDS, "point", "minus", "oh", "once", "pair",
-                          "couple"})
 DIRECTION_WORDS = frozenset(w for phrase in (*lx.DIRECTIONS, *lx.CLOCKWISE,
                                              *lx.COUNTER_CLOCKWISE, *lx.COMPASS_WORDS)
                             for w in phrase.split())
-PROTECTED = frozenset(NEGATIONS | CONDITIONS | QUESTION_WORDS | MODALS | HALT_VERBS
-                      | NUMBER_WORDS | {"do", "does", "did", "don't", "dont", "stay", "hold",
-                                        "hover", "freeze", "wait", "pause"})
+PROTECTED = frozenset(KEEP_WORDS | NUMBERS | HALT_VERBS
+                      | {"stay", "hold", "hover", "freeze", "wait", "pause"})
 """Words a repair neither replaces nor brings in: each can turn a refusal into a flight,
-one number into another, or a stop into a move."""
+one number into another, or a stop into a move (the planner in the loop's `KEEP_WORDS` and
+`NUMBERS`, halt verbs, and words that hold the swarm)."""
 _WORD = re.compile(r"[a-z]+")
-
-
-@dataclass(frozen=True)
-class Repair:
-    text: str
-    """The repaired transcript, in the words it was given in (written form kept)."""
-    distance: float
-    """Summed phone distance of the replaced spans (0..2)."""
 
 
 def _editable(word: str) -> str | None:
@@ -122,9 +105,10 @@ class Repairer:
         return [(self._phrases[i], d) for _, d, i in found if self._phrases[i] != spoken][
             :PER_SPAN]
 
-    def candidates(self, text: str, suspects: frozenset[str] = frozenset()) -> list[Repair]:
+    def candidates(self, text: str, suspects: frozenset[str] = frozenset()) -> list[str]:
         """Transcripts with one or two spans of ``text`` replaced by sound-alike planner
-        phrases (see the module doc), nearest first; never ``text`` itself. A span holds a
+        phrases (see the module doc), in its written form, nearest by summed phone distance
+        first; never ``text`` itself. A span holds a
         word the planner does not know or one of ``suspects`` (words the planner knows but
         could not place here: "swap with the *long* directly opposite")."""
         written = text.split()
@@ -140,15 +124,14 @@ class Repairer:
         singles = [((s,), s[3]) for s in spans]
         pairs = [((a, b), a[3] + b[3]) for a, b in itertools.combinations(spans, 2)
                  if a[1] <= b[0] or b[1] <= a[0]]
-        out: dict[str, float] = {}
-        for group, distance in sorted(singles, key=lambda g: g[1]) + sorted(
-                pairs, key=lambda g: g[1]):
+        out: dict[str, None] = {}
+        for group, _ in sorted(singles, key=lambda g: g[1]) + sorted(pairs, key=lambda g: g[1]):
             repaired = _apply(written, group)
-            if repaired != text and repaired not in out:
-                out[repaired] = distance
+            if repaired != text:
+                out.setdefault(repaired)
             if len(out) >= MAX_CANDIDATES:
                 break
-        return [Repair(t, d) for t, d in out.items()]
+        return list(out)
 
 
 def _apply(written: list[str], group: Sequence[tuple[int, int, str, float]]) -> str:
