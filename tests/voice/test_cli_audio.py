@@ -16,6 +16,7 @@ from whisper_wire import WhisperServer
 from skysim.cli import main
 from skysim.config import Config
 from skysim.voice.judge import plan_goals, same_goals
+from skysim.voice.synth import speak
 
 
 @pytest.fixture()
@@ -75,6 +76,18 @@ def test_doubtful_transcript_is_not_flown_and_suggests(tmp_path, sphere_wav, cap
                           "confidence 0.")
     assert err.endswith('not flown; did you mean: "form a sphere of radius two meters"?')
     assert not out.exists()
+
+
+def test_a_doubtful_negated_command_is_not_offered_without_its_negation(tmp_path, capsys):
+    spoken = tmp_path / "dont.wav"
+    spoken.write_bytes(speak("don't land", "en-us", 160))
+    config = tmp_path / "strict.toml"
+    config.write_text("[voice]\nmin_confidence = 0.999\n")
+    assert main(["plan", "--audio", str(spoken), "--config", str(config),
+                 "--drones", "4"]) == 3
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err.startswith('skysim: error: heard "don')
+    assert err.endswith("not flown; speak again") and "did you mean" not in err
 
 
 def test_audio_and_text_together_is_usage_error(sphere_wav, capsys):

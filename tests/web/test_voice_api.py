@@ -102,6 +102,8 @@ def test_an_unsure_transcript_is_not_understood_and_offers_the_nearest_command()
     assert nearest("form a circle of radius tree").startswith("form a circle of radius three")
     assert nearest("make a three d cube") == "form a 3d cube"  # as the planner reads it
     assert nearest("") is None
+    for kept in ("do not land", "don't take off", "if the wind land", "should I land?"):
+        assert nearest(kept) is None  # never offered without its negation or condition
     unsure = reply(Heard("form a circle of radius tree", 0.2, 2.0, "pocketsphinx", 0.3,
                          nearest="form a circle of radius three metres"), 0.5)
     assert not unsure["understood"] and "0.20 < 0.50" in unsure["reason"]

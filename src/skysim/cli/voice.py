@@ -90,10 +90,11 @@ def check_sure(transcript: Transcript, min_confidence: float) -> None:
     if not transcript.text:
         raise CommandNotUnderstood("heard no words: nothing is flown; speak again")
     if transcript.confidence < min_confidence:
+        nearest = nearest_command(transcript.text)
+        offer = f'did you mean: "{nearest}"?' if nearest else "speak again"
         raise CommandNotUnderstood(
             f'heard "{transcript.text}" with confidence {transcript.confidence:.2f} < '
-            f"{min_confidence:g}: not flown; did you mean: "
-            f'"{nearest_command(transcript.text)}"?')
+            f"{min_confidence:g}: not flown; {offer}")
 
 
 def command_or_audio(args: argparse.Namespace, config: Config) -> tuple[str, Heard | None]:

@@ -10,7 +10,12 @@ from collections.abc import Sequence
 import numpy as np
 
 from skysim.errors import SkySimError
+from skysim.planners.offline.intent import CONDITIONS, MODALS, NEGATIONS, QUESTION_WORDS
 
+KEEP_WORDS = frozenset(NEGATIONS | CONDITIONS | QUESTION_WORDS | MODALS
+                       | {"do", "does", "did", "don't", "dont", "should"})
+"""Words whose loss could turn a refused sentence into a flown one (the planner's own
+negation, condition, question and modal words)."""
 GOAL_TOL_M = 0.05
 """A transcript flies "the same" as the typed command when every goal is this close, m."""
 
@@ -56,11 +61,17 @@ def _content(text: str) -> list[str]:
     return [w for w in text.lower().split() if w not in _GLUE] or text.lower().split()
 
 
-def nearest_command(transcript: str, commands: Sequence[str] | None = None) -> str:
+def nearest_command(transcript: str, commands: Sequence[str] | None = None) -> str | None:
     """The known command with the fewest edits of content words (glue words such as "a",
-    "of", "at" ignored) from ``transcript``; ties: the one with fewer edits of all words."""
+    "of", "at" ignored) from ``transcript``; ties: the one with fewer edits of all words.
+    None when every candidate would drop one of the transcript's `KEEP_WORDS`: "do not
+    land" is not offered "land"."""
     words, content = transcript.lower().split(), _content(transcript)
-    pool = commands if commands is not None else known_commands()
+    kept = set(transcript.lower().replace("?", " ").split()) & KEEP_WORDS
+    pool = [c for c in (commands if commands is not None else known_commands())
+            if kept <= set(c.lower().split())]
+    if not pool:
+        return None
     return min(pool, key=lambda c: (edit_distance(content, _content(c)),
                                     edit_distance(words, c.split()), len(c)))
 

@@ -20,17 +20,12 @@ from typing import Any
 import numpy as np
 
 from skysim.planners.offline import lexicon as lx
-from skysim.planners.offline.intent import CONDITIONS, MODALS, NEGATIONS, QUESTION_WORDS
-from skysim.voice.judge import edit_distance
+from skysim.voice.judge import KEEP_WORDS, edit_distance
 from skysim.voice.whisper_score import Scored, score_texts
 from skysim.voice.whisper_text import confidence, normalise
 
 MAX_EDIT = 2
 """Most words an alternative may differ from Whisper's best by."""
-KEEP_WORDS = frozenset(NEGATIONS | CONDITIONS | QUESTION_WORDS | MODALS
-                       | {"do", "does", "did", "don't", "dont", "should"})
-"""Words whose loss could turn a refused sentence into a flown one (the planner's own
-negation, condition, question and modal words)."""
 NUMBERS = frozenset({*lx.SMALL_NUMBERS, *lx.TENS, *lx.SCALES, *lx.FRACTIONS,
                      *lx.MULTIPLIER_WORDS, "point", "minus", "oh", "once", "pair", "couple"})
 """Words an alternative may add (Whisper's "to meters" -> "two meters") but not replace:

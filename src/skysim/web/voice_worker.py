@@ -56,11 +56,13 @@ def handle(request: tuple[str, Config, Any]) -> tuple[str, Any]:
 
 def nearest(text: str) -> str | None:
     """The command the offline planner understands nearest to ``text``, as the planner
-    reads it ("did you mean ...?"); None for no words."""
+    reads it ("did you mean ...?"); None for no words, or when the offer would drop a
+    negation, condition or question ("do not land" is not offered "land")."""
     from skysim.voice.judge import nearest_command
     from skysim.voice.spoken import for_planner
 
-    return for_planner(nearest_command(text)) if text else None
+    command = nearest_command(text) if text else None
+    return for_planner(command) if command else None
 
 
 def read_message(stream: BinaryIO) -> Any | None:
