@@ -11,7 +11,7 @@ from skysim.bench.voice import COMMANDS, HELD_OUT, SEEN, TUNED, main, parse_voic
 
 def test_the_voice_sets_do_not_overlap():
     assert not set(TUNED) & set(SEEN) and not set(TUNED) & set(HELD_OUT)
-    assert not set(SEEN) & set(HELD_OUT) and len(HELD_OUT) == 4
+    assert not set(SEEN) & set(HELD_OUT) and len(set(HELD_OUT)) == 8
     assert sum(category == "paper" for category, _, _ in COMMANDS) == 13
 
 

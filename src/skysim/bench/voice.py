@@ -13,10 +13,10 @@ from __future__ import annotations
 import argparse
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import replace
 from typing import Any
 
 from skysim.bench.output import add_json_option, emit_report, progress
+from skysim.cli.voice import add_transcriber_options, voice_config
 from skysim.config import Config
 from skysim.errors import InvalidInput
 from skysim.voice import cached_transcriber, decode_wav
@@ -57,9 +57,15 @@ SEEN = ("en-us+f3@140", "en-gb-scotland@190", "en-029@150", "en-us+m3@180",
 """Voices pocketsphinx was not tuned on, but whose failures Whisper base's prompt, the
 planner-in-the-loop rules, the repair by sound and the ambiguity weight were chosen
 looking at (the last four were held out until the repair was measured on them)."""
-HELD_OUT = ("en-gb-x-rp+m5@170", "en-gb-scotland+f4@160", "en-us-nyc+m7@150", "en-029+f2@175")
+HELD_OUT_1 = ("en-gb-x-rp+m5@170", "en-gb-scotland+f4@160", "en-us-nyc+m7@150",
+              "en-029+f2@175")
 """Voices and speeds nothing was tuned on or looked at (picked before any of them was
-transcribed): the issue's acceptance is measured on these."""
+transcribed); measured after each step of the repair release, only their tables read."""
+HELD_OUT_2 = ("en-us+m1@165", "en-gb+f5@155", "en-gb-x-gbclan+m4@175", "en-gb-x-gbcwmd+f1@160")
+"""Four more, picked before the second-opinion release was measured and first transcribed
+by its final setting."""
+HELD_OUT = (*HELD_OUT_1, *HELD_OUT_2)
+"""The issue's acceptance is measured on these."""
 NOISE = (None, 20.0)
 """Signal-to-noise ratios, dB (None: clean)."""
 
@@ -183,16 +189,12 @@ def _noise(text: str) -> list[float | None]:
 
 def main(argv: Sequence[str] | None = None, prog: str = "bench_voice") -> int:
     """Run the benchmark from the command line; progress lines go to stderr."""
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
     parser.add_argument("--voices", default=",".join((*TUNED, *SEEN, *HELD_OUT)),
                         help="espeak-ng VOICE@WPM list (default: tuned, looked-at and "
                         "held-out voices)")
     parser.add_argument("--noise", default="clean,20", help="clean and/or SNR values, dB")
-    parser.add_argument("--transcriber", help="transcriber name (default: [voice] config)")
-    parser.add_argument("--whisper-model", choices=("tiny.en", "base"),
-                        help="the whisper transcriber's model (default: [voice] whisper_model)")
-    parser.add_argument("--n-best", type=int, help="whisper: hypotheses the planner may pick "
-                        "from (default: [voice] n_best)")
+    add_transcriber_options(parser)
     parser.add_argument("--repair", action=argparse.BooleanOptionalAction, default=None,
                         help="whisper, n-best > 1: repair refused transcripts by sound "
                         "(default: [voice] repair)")
@@ -202,19 +204,8 @@ def main(argv: Sequence[str] | None = None, prog: str = "bench_voice") -> int:
     parser.add_argument("--failures", action="store_true", help="list each failing case")
     add_json_option(parser)
     args = parser.parse_args(argv)
-    config = Config()
-    if args.transcriber:
-        config = replace(config, voice=replace(config.voice, transcriber=args.transcriber))
-    if args.whisper_model:
-        config = replace(config, voice=replace(config.voice, whisper_model=args.whisper_model))
-    if args.n_best:
-        config = replace(config, voice=replace(config.voice, n_best=args.n_best))
-    if args.repair is not None:
-        config = replace(config, voice=replace(config.voice, repair=args.repair))
-    if args.ambiguity_weight is not None:
-        config = replace(config, voice=replace(config.voice,
-                                               ambiguity_weight=args.ambiguity_weight))
-    report = run_voice_bench(parse_voices(args.voices), _noise(args.noise), config.validate(),
+    config = voice_config(Config(), args)
+    report = run_voice_bench(parse_voices(args.voices), _noise(args.noise), config,
                              report=progress)
     written = emit_report(report, format_table(report, args.failures), args.json)
     if written:

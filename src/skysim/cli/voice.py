@@ -35,7 +35,8 @@ def add_audio_options(parser: argparse.ArgumentParser) -> None:
 
 
 def add_transcriber_options(parser: argparse.ArgumentParser) -> None:
-    """``--transcriber NAME``, ``--whisper-model`` and ``--n-best`` (over ``[voice]``)."""
+    """``--transcriber NAME``, ``--whisper-model``, ``--n-best`` and ``--second-opinion``
+    (over ``[voice]``)."""
     parser.add_argument("--transcriber", metavar="NAME",
                         help="speech to text: pocketsphinx (default), whisper (both offline) "
                         "or openai (a /v1/audio/transcriptions server)")
@@ -45,14 +46,22 @@ def add_transcriber_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--n-best", type=int, metavar="N",
                         help="whisper: the planner picks among its N best (1..8; 8 with base "
                         "is the most accurate setting, docs/voice.md)")
+    parser.add_argument("--second-opinion", choices=("tiny.en", "base", "none"),
+                        help="whisper, n-best > 1: the model also asked when the first is "
+                        "unsure or refused (default: [voice] second_opinion, tiny.en)")
 
 
 def voice_config(config: Config, args: argparse.Namespace) -> Config:
-    """``config`` with ``--transcriber``, ``--whisper-model`` and ``--n-best`` applied."""
+    """``config`` with those of ``--transcriber``, ``--whisper-model``, ``--n-best``,
+    ``--second-opinion``, ``--repair`` and ``--ambiguity-weight`` that ``args`` has applied."""
+    second = getattr(args, "second_opinion", None)
     given = {field: value for field, value in (
         ("transcriber", getattr(args, "transcriber", None)),
         ("whisper_model", getattr(args, "whisper_model", None)),
-        ("n_best", getattr(args, "n_best", None))) if value is not None}
+        ("n_best", getattr(args, "n_best", None)),
+        ("second_opinion", "" if second == "none" else second),
+        ("repair", getattr(args, "repair", None)),
+        ("ambiguity_weight", getattr(args, "ambiguity_weight", None))) if value is not None}
     return replace(config, voice=replace(config.voice, **given)).validate() if given \
         else config
 

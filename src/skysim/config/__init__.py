@@ -182,6 +182,11 @@ class VoiceParams:
     """``whisper`` with n_best > 1: confidence is at most 1 - this x the share of the beam on
     hypotheses the planner would fly otherwise ("form a square" behind "form a sphere");
     0 turns the check off, 2 refuses at a quarter."""
+    second_opinion: str = "tiny.en"
+    """``whisper`` with n_best > 1: the wheel model (tiny.en or base; "" for none) asked
+    too when the first is refused or under 0.9 sure; its transcript is flown when the first
+    is not flyable, and when both would fly other plans neither is
+    (``skysim.voice.second_opinion``). Ignored when it is whisper_model itself."""
     base_url: str = ""
     timeout_s: float = 30.0
     """Per-request time limit of a transcription server, s."""
@@ -196,6 +201,9 @@ class VoiceParams:
         if self.whisper_model not in ("tiny.en", "base"):
             raise ConfigError(f"voice.whisper_model must be tiny.en or base, got "
                               f"{self.whisper_model!r}")
+        if self.second_opinion not in ("", "tiny.en", "base"):
+            raise ConfigError(f"voice.second_opinion must be tiny.en, base or '', got "
+                              f"{self.second_opinion!r}")
         if self.n_best not in range(1, 9):
             raise ConfigError(f"voice.n_best must be 1..8, got {self.n_best!r}")
         if not (math.isfinite(self.ambiguity_weight) and 0.0 <= self.ambiguity_weight <= 10.0):

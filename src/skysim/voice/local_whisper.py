@@ -14,6 +14,7 @@ from __future__ import annotations
 import functools
 import threading
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -21,6 +22,7 @@ import numpy as np
 from skysim.config import Config
 from skysim.errors import BackendUnavailable
 from skysim.voice.base import Transcript
+from skysim.voice.second_opinion import Opinion, agree, needs_second
 from skysim.voice.sphinx import condition, padded
 from skysim.voice.wav import SAMPLE_RATE, resample
 from skysim.voice.whisper_models import model_directory
@@ -69,6 +71,7 @@ class WhisperTranscriber:
         self._model = WhisperModel(str(self.path), device="cpu", compute_type="int8",
                                    cpu_threads=CPU_THREADS, local_files_only=True)
         self._lock = threading.Lock()
+        self._second = second_transcriber(config)
 
     def transcribe(self, audio: np.ndarray, rate: int) -> Transcript:
         """audio: (S,) float32 mono in [-1, 1] at ``rate`` Hz -> words and confidence."""
@@ -91,6 +94,17 @@ class WhisperTranscriber:
         return normalise(text), confidence(scores)
 
     def _planner_in_the_loop(self, pcm: np.ndarray) -> tuple[str, float]:
+        """The first opinion, weighed against the second model's when it is not sure."""
+        text, sure = self._own_opinion(pcm)
+        first = Opinion(text, sure, self._plans(text))
+        if self._second is None or not needs_second(first):
+            return text, sure
+        text, sure = self._second._own_opinion(pcm)
+        chosen = agree(first, Opinion(text, sure, self._plans(text)), self.min_confidence,
+                       _same_plan)
+        return chosen.text, chosen.confidence
+
+    def _own_opinion(self, pcm: np.ndarray) -> tuple[str, float]:
         with self._lock:
             decoded = hypotheses(self._model, pcm, self.language, self.prompt, self.n_best,
                                  DECODE_OPTIONS)
@@ -108,6 +122,17 @@ class WhisperTranscriber:
         # beam on another plan and 2.0 refused four of them
         other = contradiction(decoded.found, chosen.text, self._plans, _same_plan)
         return chosen.text, min(chosen.confidence, 1.0 - self.ambiguity_weight * other)
+
+
+def second_transcriber(config: Config) -> WhisperTranscriber | None:
+    """The ``[voice] second_opinion`` model's transcriber (same settings, no second opinion
+    of its own), or None: none named, the first model's own, or n_best 1."""
+    voice = config.voice
+    if not voice.second_opinion or voice.second_opinion == voice.whisper_model \
+            or voice.n_best < 2 or voice.model:
+        return None
+    second = replace(voice, whisper_model=voice.second_opinion, second_opinion="")
+    return WhisperTranscriber(replace(config, voice=second))
 
 
 def planner_plans(config: Config) -> Callable[[str], tuple[int, np.ndarray] | None]:

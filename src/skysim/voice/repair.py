@@ -26,7 +26,8 @@ from collections.abc import Iterable, Sequence
 
 from skysim.planners.offline import lexicon as lx
 from skysim.planners.offline.intent import HALT_VERBS
-from skysim.voice.whisper_nbest import KEEP_WORDS, NUMBERS
+from skysim.voice.judge import KEEP_WORDS
+from skysim.voice.whisper_nbest import NUMBERS
 
 MAX_SPAN = 3
 """Most words one replaced span holds (and most words a replacement phrase holds)."""

@@ -84,7 +84,7 @@ def hypotheses(model: Any, pcm: np.ndarray, language: str, prompt: str | None, n
         model, tokenizer, start, encoded, frames, texts))
 
 
-def _keeps_refusal_words(best: str, other: str) -> bool:
+def keeps_refusal_words(best: str, other: str) -> bool:
     """No negation, condition or question word lost, and no number replaced by another: a
     number may be lost only where the alternative brings in none ("form a *five*", which
     the planner refused, -> "form a star"; never "five by six" -> "twelve by six")."""
@@ -103,7 +103,7 @@ def choose(found: Sequence[Hypothesis], understands: Callable[[str], bool],
     for other in found[1:]:
         if (other.confidence >= min_confidence
                 and edit_distance(best.text.split(), other.text.split()) <= MAX_EDIT
-                and _keeps_refusal_words(best.text, other.text) and understands(other.text)):
+                and keeps_refusal_words(best.text, other.text) and understands(other.text)):
             return other
     return best
 
