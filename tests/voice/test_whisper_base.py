@@ -146,8 +146,9 @@ def _fly(tmp_path, capsys, typed: str, drones: int, voice: str, wpm: int) -> tup
 @pytest.mark.parametrize("voice", ["en-gb-x-rp+m5@170", "en-us-nyc+m7@150"])
 def test_base_flies_the_paper_commands_in_held_out_voices(voice, tmp_path, capsys):
     """Two held-out voices (picked before any was transcribed) x the paper's 13 commands,
-    clean, through ``skysim plan --audio`` with repair and the ambiguity check on: measured
-    13 and 12 of 13 (bench, docs/voice.md), so at least 11 each, none flown wrong."""
+    clean, through ``skysim plan --audio`` with repair, the ambiguity check and tiny.en's
+    second opinion on: measured 13 and 12 of 13 (bench, docs/voice.md), so at least 11
+    each, none flown wrong."""
     assert voice in HELD_OUT and voice not in TUNED and voice not in SEEN
     name, wpm = voice.split("@")
     paper = [(typed, n) for category, typed, n in COMMANDS if category == "paper"]

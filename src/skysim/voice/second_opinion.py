@@ -51,8 +51,8 @@ def agree(first: Opinion, second: Opinion, min_confidence: float,
 
     - Both flyable (planned, at least ``min_confidence``), with plans that are not `same`:
       the first, its confidence capped at 1 - the second's (so refused by any second
-      opinion surer than 1 - ``min_confidence``), "twelve by six" against "five by six"
-      included.
+      opinion surer than 1 - ``min_confidence``), a grid "at three meters" against one "at
+      two meters" included.
     - Else the first when it is flyable; else the second when it is flyable and keeps the
       first's refusal words; else the first.
     """
