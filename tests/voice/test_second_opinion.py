@@ -37,6 +37,7 @@ def test_a_sure_flyable_first_opinion_needs_no_second():
 def test_two_flyable_opinions_on_other_plans_fly_neither():
     chosen = agree(_o("form a circle", 0.62), _o("form a star", 0.94), 0.5, _same)
     assert chosen.text == "form a circle" and chosen.confidence == pytest.approx(0.06)
+    assert chosen.otherwise == "form a star"
     numbers = agree(_o("form a five by six grid at two meters height", 0.8),
                     _o("form a five by six grid at three meters height", 0.7), 0.5, _same)
     assert numbers.confidence < 0.5  # a number heard otherwise is a disagreement too
@@ -94,6 +95,20 @@ def test_base_alone_flies_a_misheard_star_as_a_circle_and_the_second_opinion_sto
     assert code == 0 and alone["transcript"] == "form a circle", alone  # flown wrong
     code, checked = _plan(tmp_path, capsys, "form a star", "en-us+f4", 150, 20.0)
     assert code == 3 and 'heard "form a circle" with confidence 0.0' in checked, checked
+    assert checked.endswith('it was also heard as "form a star": speak again'), checked
+
+
+def test_the_ground_station_offers_no_button_when_the_models_disagree():
+    from skysim.voice import decode_wav
+    from skysim.web.voice_worker import handle
+
+    config = replace(Config(), voice=replace(Config().voice, transcriber="whisper",
+                                             whisper_model="base", n_best=8))
+    audio, rate = decode_wav(add_noise(speak("form a star", "en-us+f4", 150), 20.0))
+    kind, heard = handle(("transcribe", config, (audio, rate)))
+    assert kind == "ok" and heard["text"] == "form a circle", heard
+    assert heard["confidence"] < 0.5 and heard["heard_otherwise"] == "form a star", heard
+    assert heard["nearest"] is None  # no "did you mean: form a circle" button
 
 
 def test_the_second_opinion_flies_a_sphere_base_refused(tmp_path, capsys):

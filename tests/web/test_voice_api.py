@@ -112,6 +112,10 @@ def test_an_unsure_transcript_is_not_understood_and_offers_the_nearest_command()
     assert not nothing["understood"] and nothing["did_you_mean"] is None
     sure = reply(Heard("form a circle", 0.9, 2.0, "pocketsphinx", 0.3), 0.5)
     assert sure["understood"] and "did_you_mean" not in sure
+    torn = reply(Heard("form a circle", 0.06, 2.0, "whisper", 0.3,
+                       heard_otherwise="form a star"), 0.5)
+    assert not torn["understood"] and torn["did_you_mean"] is None
+    assert torn["reason"] == 'also heard as "form a star", another command; not flown: speak again'
 
 
 def test_the_loop_keeps_ticking_while_a_long_recording_is_transcribed(station, said):

@@ -26,6 +26,9 @@ class Transcript:
     """Length of the audio, s."""
     transcriber: str
     """Registry name of the transcriber that produced it."""
+    heard_otherwise: str = ""
+    """Another command heard in the same audio that would fly differently (a second
+    model's), which made ``text`` doubtful; "" when none."""
 
 
 class Transcriber(Protocol):

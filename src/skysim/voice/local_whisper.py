@@ -78,11 +78,12 @@ class WhisperTranscriber:
         pcm = padded(condition(resample(audio, rate)), PAD_S)
         pcm = np.ascontiguousarray(np.clip(pcm, -1.0, 1.0), dtype=np.float32)
         if self.n_best > 1 and len(pcm) < 29 * SAMPLE_RATE:
-            text, sure = self._planner_in_the_loop(pcm)
+            heard = self._planner_in_the_loop(pcm)
         else:
-            text, sure = self._best(pcm)
-        return Transcript(text=text, confidence=sure, duration_s=len(audio) / rate,
-                          transcriber=self.name)
+            heard = Opinion(*self._best(pcm))
+        return Transcript(text=heard.text, confidence=heard.confidence,
+                          duration_s=len(audio) / rate, transcriber=self.name,
+                          heard_otherwise=heard.otherwise)
 
     def _best(self, pcm: np.ndarray) -> tuple[str, float]:
         with self._lock:
@@ -93,16 +94,15 @@ class WhisperTranscriber:
         scores = [(s.avg_logprob, s.no_speech_prob, s.compression_ratio) for s in segments]
         return normalise(text), confidence(scores)
 
-    def _planner_in_the_loop(self, pcm: np.ndarray) -> tuple[str, float]:
+    def _planner_in_the_loop(self, pcm: np.ndarray) -> Opinion:
         """The first opinion, weighed against the second model's when it is not sure."""
         text, sure = self._own_opinion(pcm)
         first = Opinion(text, sure, self._plans(text))
         if self._second is None or not needs_second(first):
-            return text, sure
+            return first
         text, sure = self._second._own_opinion(pcm)
-        chosen = agree(first, Opinion(text, sure, self._plans(text)), self.min_confidence,
-                       _same_plan)
-        return chosen.text, chosen.confidence
+        return agree(first, Opinion(text, sure, self._plans(text)), self.min_confidence,
+                     _same_plan)
 
     def _own_opinion(self, pcm: np.ndarray) -> tuple[str, float]:
         with self._lock:

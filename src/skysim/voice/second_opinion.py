@@ -35,6 +35,8 @@ class Opinion:
     text: str
     confidence: float
     plan: Any = None
+    otherwise: str = ""
+    """The other opinion's text, when it would fly another plan and so capped this one."""
 
     def flyable(self, min_confidence: float) -> bool:
         return self.plan is not None and self.confidence >= min_confidence
@@ -50,7 +52,8 @@ def agree(first: Opinion, second: Opinion, min_confidence: float,
     """The opinion to act on.
 
     - Both flyable (planned, at least ``min_confidence``), with plans that are not `same`:
-      the first, its confidence capped at 1 - the second's (so refused by any second
+      the first, its confidence capped at 1 - the second's and the second's text kept as
+      ``otherwise`` (so refused by any second
       opinion surer than 1 - ``min_confidence``), a grid "at three meters" against one "at
       two meters" included.
     - Else the first when it is flyable; else the second when it is flyable and keeps the
@@ -58,7 +61,8 @@ def agree(first: Opinion, second: Opinion, min_confidence: float,
     """
     if first.flyable(min_confidence):
         if second.flyable(min_confidence) and not same(first.plan, second.plan):
-            return replace(first, confidence=min(first.confidence, 1.0 - second.confidence))
+            return replace(first, confidence=min(first.confidence, 1.0 - second.confidence),
+                           otherwise=second.text)
         return first
     if second.flyable(min_confidence) and keeps_refusal_words(first.text, second.text):
         return second

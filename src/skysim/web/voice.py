@@ -55,6 +55,8 @@ class Heard:
     latency_s: float
     nearest: str | None = None
     """The nearest command the planner understands, for a doubtful transcript."""
+    heard_otherwise: str = ""
+    """Another command heard in the same audio (`skysim.voice.Transcript`)."""
 
 
 class VoiceInput:
@@ -135,6 +137,8 @@ def reply(heard: Heard, min_confidence: float) -> dict[str, Any]:
         out["did_you_mean"] = heard.nearest
         out["reason"] = (f"heard nothing I can use (confidence {heard.confidence:.2f})"
                          if not heard.text else
+                         f'also heard as "{heard.heard_otherwise}", another command; '
+                         "not flown: speak again" if heard.heard_otherwise else
                          f"not sure enough: confidence {heard.confidence:.2f} < "
                          f"{min_confidence:.2f}; not flown")
     return out

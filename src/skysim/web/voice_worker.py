@@ -27,8 +27,8 @@ HEADER = struct.Struct("<Q")
 def handle(request: tuple[str, Config, Any]) -> tuple[str, Any]:
     """("build", config, None) -> ("ok", None); ("transcribe", config, (audio, rate)) ->
     ("ok", the transcript's fields, latency_s, and the nearest known command when it is
-    doubtful). Failures come back as ("invalid" | "failed", a one-line reason): plain data,
-    never a pickled exception."""
+    doubtful, unless it was also heard as another command). Failures come back as
+    ("invalid" | "failed", a one-line reason): plain data, never a pickled exception."""
     kind, config, args = request
     from skysim.voice import cached_transcriber
     from skysim.voice.judge import known_commands
@@ -50,8 +50,9 @@ def handle(request: tuple[str, Config, Any]) -> tuple[str, Any]:
                   "duration_s": float(transcript.duration_s),
                   "transcriber": transcript.transcriber,
                   "latency_s": time.perf_counter() - began,
+                  "heard_otherwise": transcript.heard_otherwise,
                   "nearest": nearest(transcript.text) if transcript.confidence <
-                  config.voice.min_confidence else None}
+                  config.voice.min_confidence and not transcript.heard_otherwise else None}
 
 
 def nearest(text: str) -> str | None:
