@@ -114,14 +114,15 @@ def _stat(pid: int) -> list[str]:
 
 def test_ctrl_c_stops_at_once_and_says_how_to_resume(tmp_path):
     """SIGINT: the episodes in flight stop now (not when they finish), exit 130, and the
-    journal keeps what finished. 48 episodes (~15 s whole), so a busy machine that wakes
-    this test late still signals a sweep that is running (12, ~4 s, once finished first)."""
-    sweep = write_sweep(tmp_path, TWELVE.replace("seeds = [0, 1, 2]",
-                                                 f"seeds = {list(range(12))}"))
+    journal keeps what finished."""
+    sweep = write_sweep(tmp_path, TWELVE)
     out = tmp_path / "out"
     command = [sys.executable, "-m", "skysim", "sweep", str(sweep), "--out", str(out),
                "--workers", "2", "--quiet"]
-    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    # As from a terminal: a test run whose parent ignores SIGINT (nohup, `&`, some CI
+    # runners) passes that on, and Python then never turns Ctrl-C into KeyboardInterrupt.
+    process = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (out / JOURNAL).exists():
         time.sleep(0.05)
@@ -133,4 +134,4 @@ def test_ctrl_c_stops_at_once_and_says_how_to_resume(tmp_path):
     assert time.monotonic() - sent < 5.0
     assert "--resume goes on" in err.decode() and "skysim: interrupted" in err.decode()
     assert gone(workers, within_s=3)
-    assert 1 <= len(journal_keys(out)) < 48
+    assert 1 <= len(journal_keys(out)) < 12
