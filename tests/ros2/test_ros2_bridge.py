@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 import tempfile
@@ -13,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from skysim.cli.interrupts import STOPPING
 from skysim.config import Config
 from skysim.errors import BackendUnavailable
 from skysim.ros2.backend import Ros2Backend
@@ -175,6 +177,38 @@ def test_triangle_flown_over_dds_by_two_processes(dds_env, tmp_path):
     _triangle_ok(run.recording.positions[-1])
     start = run.start_positions  # the stand-in's spawn grid, read from odometry
     assert np.allclose(start[:, 2], 1.0)
+
+
+CIRCLE_30 = "Form a circle of radius 3m at height 2m centered at zero."
+
+
+def test_a_second_sigterm_does_not_lose_the_bridges_report(dds_env, tmp_path):
+    """A supervisor that signals twice: the first SIGTERM stops the flight, the second waits
+    for the report (before: exit 130 and no events.json)."""
+    # 30 drones: closing the links and writing the report take long enough that the
+    # second signal lands there, where it used to abort the writing
+    standin = _skysim("ros2", "standin", "--drones", "30", "--duration", "90", env=dds_env)
+    out = tmp_path / "bridge"
+    bridge = _skysim("ros2", "bridge", "--drones", "30", "--command", CIRCLE_30, "--out",
+                     str(out), env=dds_env)
+    try:
+        _wait_for_line(bridge, "bridge up")
+        time.sleep(2.0)  # flying
+        bridge.terminate()
+        _wait_for_line(bridge, "bridge stopping")
+        bridge.terminate()  # lands while the links close and the report is written
+        _, err = bridge.communicate(timeout=30)
+    finally:
+        for process in (bridge, standin):
+            if process.poll() is None:
+                process.kill()
+            process.communicate()
+    # stopped (converged or not), or killed by a second signal that came only after the
+    # report was written; never 130 with the report lost
+    assert bridge.returncode in (0, 5, -signal.SIGTERM), (bridge.returncode, err)
+    assert bridge.returncode == -signal.SIGTERM or STOPPING in err, err  # noted, not obeyed
+    kinds = [e["kind"] for e in json.loads((out / "events.json").read_text())]
+    assert "command" in kinds and (out / "metrics.json").exists()
 
 
 def test_send_and_use_apf_reach_a_running_bridge(dds_env, tmp_path):

@@ -116,9 +116,9 @@ def _name_range(names: list[str], shown: int = 4) -> str:
 def handle_bridge(args: argparse.Namespace) -> int:
     import contextlib
 
+    from skysim.cli.interrupts import interrupt_once
     from skysim.ros2.bridge import Bridge
     from skysim.ros2.dds import DdsSwarmLink
-    from skysim.ros2.standin import interrupt_on_sigterm
     from skysim.telemetry.run_recording import RunRecording
 
     config = _ros2_config(config_from_args(args), args)
@@ -127,23 +127,26 @@ def handle_bridge(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else None
     mcap = RunRecording(out / "recording.mcap", background=True) if out else None
     stream = sys.stderr if args.json else sys.stdout
-    with mcap or contextlib.nullcontext():
-        bridge = Bridge(config, n, names=names, odom_timeout_s=args.odom_timeout,
-                        link_factory=lambda names: DdsSwarmLink(names, args.domain),
-                        attach=mcap.attach if mcap else None,
-                        progress=lambda line: print(line, flush=True, file=stream))
-        print(f"bridge up: {n} drones ({_name_range(names)}), listening on "
-              "/skysim/user_command, /skysim/use_apf", file=sys.stderr, flush=True)
-        interrupt_on_sigterm()  # SIGTERM stops a flight like Ctrl-C: report still written
-        try:
-            bridge.serve(args.command, once=args.once)
-        except KeyboardInterrupt:
-            pass
-        finally:
-            bridge.close()
+    # SIGTERM stops a flight as Ctrl-C does, and a second one waits for the report
+    with interrupt_once():
+        with mcap or contextlib.nullcontext():
+            bridge = Bridge(config, n, names=names, odom_timeout_s=args.odom_timeout,
+                            link_factory=lambda names: DdsSwarmLink(names, args.domain),
+                            attach=mcap.attach if mcap else None,
+                            progress=lambda line: print(line, flush=True, file=stream))
+            print(f"bridge up: {n} drones ({_name_range(names)}), listening on "
+                  "/skysim/user_command, /skysim/use_apf", file=sys.stderr, flush=True)
+            try:
+                bridge.serve(args.command, once=args.once)
+            except KeyboardInterrupt:
+                print("bridge stopping: closing the links"
+                      + (f", then writing the report to {out}" if out else ""),
+                      file=sys.stderr, flush=True)
+            finally:
+                bridge.close()
+        if out is not None:
+            _write_bridge_report(out, bridge, config, args.json)
     outcomes = bridge.session.outcomes
-    if out is not None:
-        _write_bridge_report(out, bridge, config, args.json)
     return 0 if outcomes and all(o.outcome == "converged" for o in outcomes) else 5
 
 

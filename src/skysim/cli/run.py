@@ -58,6 +58,7 @@ def add(commands: argparse._SubParsersAction) -> None:
 
 def handle(args: argparse.Namespace) -> int:
     """Fly the command or scenario, write the report, say how it went."""
+    from skysim.cli.interrupts import interrupt_once
     from skysim.run import MEMORY_DRONE_TICKS, fly_and_report
 
     config = voice_config(config_from_args(args), args)
@@ -77,15 +78,16 @@ def handle(args: argparse.Namespace) -> int:
     if len(scenario.steps) > 1:
         say(f"flying {len(scenario.steps)} commands on {n} drones "
             f"({config.filter}, {config.backend}, {config.sim.rate_hz:g} Hz)")
-    result = fly_and_report(config, n, scenario.steps, out, positions=positions,
-                            realtime=args.realtime, plots=not args.no_plots,
-                            gif=not (args.no_gif or args.no_plots),
-                            title=scenario.name if len(scenario.steps) > 1 else None,
-                            progress=say if len(scenario.steps) > 1 else None,
-                            heartbeat=lambda line: print(line, file=sys.stderr),
-                            max_drone_ticks=memory)
-    return _report(result, config, n, out, say, as_json=args.json,
-                   extra=transcript_fields(spoken))
+    with interrupt_once():  # Ctrl-C or SIGTERM stops the flight; a second waits for the report
+        result = fly_and_report(config, n, scenario.steps, out, positions=positions,
+                                realtime=args.realtime, plots=not args.no_plots,
+                                gif=not (args.no_gif or args.no_plots),
+                                title=scenario.name if len(scenario.steps) > 1 else None,
+                                progress=say if len(scenario.steps) > 1 else None,
+                                heartbeat=lambda line: print(line, file=sys.stderr),
+                                max_drone_ticks=memory)
+        return _report(result, config, n, out, say, as_json=args.json,
+                       extra=transcript_fields(spoken))
 
 
 def _report(result: RunResult, config: Config, n: int, out: Path,

@@ -96,11 +96,3 @@ def stop_on_sigterm() -> Callable[[], bool]:
 
     signal.signal(signal.SIGTERM, handler)
     return lambda: flag["stop"]
-
-
-def interrupt_on_sigterm() -> None:
-    """Make SIGTERM raise KeyboardInterrupt (stop mid-flight as Ctrl-C does)."""
-    def handler(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, handler)
