@@ -7,12 +7,15 @@ Bound to 127.0.0.1 on a free port; every request is recorded (path, headers, JSO
 from __future__ import annotations
 
 import json
-import threading
+import sys
 import time
-from collections import deque
 from dataclasses import dataclass, field
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from http.server import BaseHTTPRequestHandler
+from pathlib import Path
 from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests/: loopback_http
+from loopback_http import ScriptedServer, send_json  # noqa: E402
 
 
 @dataclass
@@ -25,36 +28,32 @@ class Reply:
 
 
 @dataclass
-class WireServer:
-    """Scripted replies are served in order; the last one repeats when the script runs out."""
+class WireServer(ScriptedServer):
+    """Scripted replies (`Reply`, or the model's text) are served in order; the last one
+    repeats when the script runs out."""
 
-    replies: deque = field(default_factory=deque)
-    requests: list[dict[str, Any]] = field(default_factory=list)
     last: Reply = field(default_factory=lambda: Reply("[]"))
-    server: ThreadingHTTPServer | None = None
 
-    @property
-    def url(self) -> str:
-        host, port = self.server.server_address[:2]
-        return f"http://{host}:{port}"
+    def answer(self, item: Reply | str) -> Reply:
+        return item if isinstance(item, Reply) else Reply(item)
 
-    def script(self, *replies: Reply | str) -> None:
-        self.replies = deque(r if isinstance(r, Reply) else Reply(r) for r in replies)
-
-    def next_reply(self) -> Reply:
-        if self.replies:
-            self.last = self.replies.popleft()
-        return self.last
-
-    def start(self) -> WireServer:
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), _handler(self))
-        self.server.daemon_threads = True
-        threading.Thread(target=self.server.serve_forever, daemon=True).start()
-        return self
-
-    def stop(self) -> None:
-        self.server.shutdown()
-        self.server.server_close()
+    def handle(self, request: BaseHTTPRequestHandler) -> None:
+        length = int(request.headers.get("content-length") or 0)
+        body = json.loads(request.rfile.read(length) or b"{}")
+        self.requests.append({"path": request.path, "headers": dict(request.headers),
+                              "body": body})
+        reply = self.next()
+        if reply.delay_s:
+            time.sleep(reply.delay_s)
+        gemini = ":generateContent" in request.path
+        model = body.get("model", request.path.split("/models/")[-1].split(":")[0])
+        if reply.status != 200:
+            payload = _error_body(reply.status, gemini)
+        elif gemini:
+            payload = _gemini_body(reply.text, model)
+        else:
+            payload = _openai_body(reply.text, model)
+        send_json(request, reply.status, payload)
 
 
 def _openai_body(text: str, model: str) -> dict[str, Any]:
@@ -79,37 +78,3 @@ def _error_body(status: int, gemini: bool) -> dict[str, Any]:
         return {"error": {"code": status, "message": message,
                           "status": "RESOURCE_EXHAUSTED" if status == 429 else "INTERNAL"}}
     return {"error": {"message": message, "type": "server_error", "code": None}}
-
-
-def _handler(state: WireServer) -> type[BaseHTTPRequestHandler]:
-    class Handler(BaseHTTPRequestHandler):
-        def log_message(self, *args: object) -> None:
-            pass
-
-        def do_POST(self) -> None:  # noqa: N802 (http.server's name)
-            length = int(self.headers.get("content-length") or 0)
-            body = json.loads(self.rfile.read(length) or b"{}")
-            state.requests.append({"path": self.path, "headers": dict(self.headers),
-                                   "body": body})
-            reply = state.next_reply()
-            if reply.delay_s:
-                time.sleep(reply.delay_s)
-            gemini = ":generateContent" in self.path
-            model = body.get("model", self.path.split("/models/")[-1].split(":")[0])
-            if reply.status != 200:
-                payload = _error_body(reply.status, gemini)
-            elif gemini:
-                payload = _gemini_body(reply.text, model)
-            else:
-                payload = _openai_body(reply.text, model)
-            data = json.dumps(payload).encode()
-            try:
-                self.send_response(reply.status)
-                self.send_header("content-type", "application/json")
-                self.send_header("content-length", str(len(data)))
-                self.end_headers()
-                self.wfile.write(data)
-            except (BrokenPipeError, ConnectionResetError):
-                pass
-
-    return Handler

@@ -7,14 +7,16 @@ is recorded (path, headers, form fields, the uploaded file's bytes and name).
 
 from __future__ import annotations
 
-import json
-import threading
-from collections import deque
+import sys
 from dataclasses import dataclass, field
 from email.parser import BytesParser
 from email.policy import HTTP
-from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from http.server import BaseHTTPRequestHandler
+from pathlib import Path
 from typing import Any
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # tests/: loopback_http
+from loopback_http import ScriptedServer, send_json  # noqa: E402
 
 
 @dataclass
@@ -28,36 +30,23 @@ class Answer:
 
 
 @dataclass
-class WhisperServer:
-    """Scripted answers in order; the last repeats when the script runs out."""
+class WhisperServer(ScriptedServer):
+    """Scripted answers (`Answer`, or the transcript) in order; the last repeats when the
+    script runs out."""
 
-    answers: deque = field(default_factory=deque)
-    requests: list[dict[str, Any]] = field(default_factory=list)
+    path = "/v1"
     last: Answer = field(default_factory=Answer)
-    server: ThreadingHTTPServer | None = None
 
-    @property
-    def url(self) -> str:
-        host, port = self.server.server_address[:2]
-        return f"http://{host}:{port}/v1"
+    def answer(self, item: Answer | str) -> Answer:
+        return item if isinstance(item, Answer) else Answer(item)
 
-    def script(self, *answers: Answer | str) -> None:
-        self.answers = deque(a if isinstance(a, Answer) else Answer(a) for a in answers)
-
-    def next_answer(self) -> Answer:
-        if self.answers:
-            self.last = self.answers.popleft()
-        return self.last
-
-    def start(self) -> WhisperServer:
-        self.server = ThreadingHTTPServer(("127.0.0.1", 0), _handler(self))
-        self.server.daemon_threads = True
-        threading.Thread(target=self.server.serve_forever, daemon=True).start()
-        return self
-
-    def stop(self) -> None:
-        self.server.shutdown()
-        self.server.server_close()
+    def handle(self, request: BaseHTTPRequestHandler) -> None:
+        raw = request.rfile.read(int(request.headers.get("content-length") or 0))
+        fields, upload = parse_multipart(request.headers.get("content-type", ""), raw)
+        self.requests.append({"path": request.path, "headers": dict(request.headers),
+                              "fields": fields, "file": upload})
+        answer = self.next()
+        send_json(request, answer.status, _body(answer, fields))
 
 
 def parse_multipart(content_type: str, body: bytes) -> tuple[dict[str, str], dict[str, Any]]:
@@ -88,24 +77,3 @@ def _body(answer: Answer, fields: dict[str, str]) -> dict[str, Any]:
                           "tokens": [50364, 50414], "temperature": 0.0,
                           "avg_logprob": answer.avg_logprob, "compression_ratio": 1.0,
                           "no_speech_prob": answer.no_speech_prob}]}
-
-
-def _handler(state: WhisperServer) -> type[BaseHTTPRequestHandler]:
-    class Handler(BaseHTTPRequestHandler):
-        def log_message(self, *args: object) -> None:
-            pass
-
-        def do_POST(self) -> None:  # noqa: N802 (http.server's name)
-            raw = self.rfile.read(int(self.headers.get("content-length") or 0))
-            fields, upload = parse_multipart(self.headers.get("content-type", ""), raw)
-            state.requests.append({"path": self.path, "headers": dict(self.headers),
-                                   "fields": fields, "file": upload})
-            answer = state.next_answer()
-            data = json.dumps(_body(answer, fields)).encode()
-            self.send_response(answer.status)
-            self.send_header("content-type", "application/json")
-            self.send_header("content-length", str(len(data)))
-            self.end_headers()
-            self.wfile.write(data)
-
-    return Handler
