@@ -99,10 +99,11 @@ def check_sure(transcript: Transcript, min_confidence: float) -> None:
     if not transcript.text:
         raise CommandNotUnderstood("heard no words: nothing is flown; speak again")
     if transcript.confidence < min_confidence:
-        nearest = nearest_command(transcript.text)
-        offer = f'did you mean: "{nearest}"?' if nearest else "speak again"
         if transcript.heard_otherwise:
             offer = f'it was also heard as "{transcript.heard_otherwise}": speak again'
+        else:
+            nearest = nearest_command(transcript.text)
+            offer = f'did you mean: "{nearest}"?' if nearest else "speak again"
         raise CommandNotUnderstood(
             f'heard "{transcript.text}" with confidence {transcript.confidence:.2f} < '
             f"{min_confidence:g}: not flown; {offer}")

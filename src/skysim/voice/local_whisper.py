@@ -96,15 +96,14 @@ class WhisperTranscriber:
 
     def _planner_in_the_loop(self, pcm: np.ndarray) -> Opinion:
         """The first opinion, weighed against the second model's when it is not sure."""
-        text, sure = self._own_opinion(pcm)
-        first = Opinion(text, sure, self._plans(text))
+        first = self._own_opinion(pcm)
         if self._second is None or not needs_second(first):
             return first
-        text, sure = self._second._own_opinion(pcm)
-        return agree(first, Opinion(text, sure, self._plans(text)), self.min_confidence,
-                     _same_plan)
+        return agree(first, self._second._own_opinion(pcm), self.min_confidence, _same_plan)
 
-    def _own_opinion(self, pcm: np.ndarray) -> tuple[str, float]:
+    def _own_opinion(self, pcm: np.ndarray) -> Opinion:
+        """This model's chosen transcript, its confidence and its plan (from the plans this
+        model's choice already made)."""
         with self._lock:
             decoded = hypotheses(self._model, pcm, self.language, self.prompt, self.n_best,
                                  DECODE_OPTIONS)
@@ -115,13 +114,14 @@ class WhisperTranscriber:
                 repairs = planner_repairer().candidates
                 chosen = repaired(decoded, lambda t: repairs(t, self._unused(normalise(t))),
                                   self._understands, self.min_confidence) or chosen
-        if not self.ambiguity_weight:
-            return chosen.text, chosen.confidence
-        # the weight: 1.5 (a third of the beam on another plan is 0.5) was chosen on the
-        # tuned and looked-at voices, where transcripts flown right had up to 0.29 of their
-        # beam on another plan and 2.0 refused four of them
-        other = contradiction(decoded.found, chosen.text, self._plans, _same_plan)
-        return chosen.text, min(chosen.confidence, 1.0 - self.ambiguity_weight * other)
+        sure = chosen.confidence
+        if self.ambiguity_weight:
+            # the weight: 1.5 (a third of the beam on another plan is 0.5) was chosen on the
+            # tuned and looked-at voices, where transcripts flown right had up to 0.29 of
+            # their beam on another plan and 2.0 refused four of them
+            other = contradiction(decoded.found, chosen.text, self._plans, _same_plan)
+            sure = min(sure, 1.0 - self.ambiguity_weight * other)
+        return Opinion(chosen.text, sure, self._plans(chosen.text))
 
 
 def second_transcriber(config: Config) -> WhisperTranscriber | None:

@@ -52,10 +52,9 @@ def agree(first: Opinion, second: Opinion, min_confidence: float,
     """The opinion to act on.
 
     - Both flyable (planned, at least ``min_confidence``), with plans that are not `same`:
-      the first, its confidence capped at 1 - the second's and the second's text kept as
-      ``otherwise`` (so refused by any second
-      opinion surer than 1 - ``min_confidence``), a grid "at three meters" against one "at
-      two meters" included.
+      the first, its confidence capped at 1 - the second's (so refused by any second
+      opinion surer than 1 - ``min_confidence``) and the second's text kept as
+      ``otherwise``; a grid "at three meters" against one "at two meters" included.
     - Else the first when it is flyable; else the second when it is flyable and keeps the
       first's refusal words; else the first.
     """
